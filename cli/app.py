@@ -1,0 +1,197 @@
+"""The ``vmgrasp`` command line (Typer). Thin: it parses options and calls the library."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from vmgrasp.errors import VmgraspError
+
+app = typer.Typer(
+    help="Plan robust closing motions for the Shadow Hand from coarse object templates.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+plan_app = typer.Typer(help="Plan the closing motion for a template.", no_args_is_help=True)
+export_app = typer.Typer(help="Write the coupled planning model of a template as MJCF.", no_args_is_help=True)
+app.add_typer(plan_app, name="plan")
+app.add_typer(export_app, name="export-mjcf")
+
+Position = Annotated[str, typer.Option("--position", help="Template centre x,y,z [m] in the world.")]
+Orientation = Annotated[
+    str,
+    typer.Option("--orientation", help="Template orientation: quaternion w,x,y,z or rotations like 'x:90,z:30' [deg]."),
+]
+ParamOpt = Annotated[
+    list[str] | None, typer.Option("--param", help="Override a planner parameter, NAME=VALUE (repeatable).")
+]
+OutOpt = Annotated[Path | None, typer.Option("--out", "-o", help="Write the plan (JSON) to this file.")]
+RrdOpt = Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the plan to this file.")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")]
+
+
+def _fail(message: str) -> None:
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code=2)
+
+
+def _template(kind: str, position: str, orientation: str, **sizes: float):
+    from vmgrasp.poses import Pose, parse_orientation, parse_vector
+    from vmgrasp.templates import make_template
+
+    pose = Pose(parse_vector(position, 3, "--position"), parse_orientation(orientation))
+    return make_template(kind, pose, **sizes)
+
+
+def _run_plan(template, params: list[str] | None, out: Path | None, rrd: Path | None, as_json: bool) -> None:
+    from vmgrasp.params import parse_overrides
+    from vmgrasp.planner import plan
+    from vmgrasp.summary import plan_summary, render_summary
+
+    for path in (out, rrd):
+        if path is not None and not path.parent.exists():
+            _fail(f"directory {path.parent} does not exist")
+    overrides = parse_overrides(params or [])
+    result = plan(template, overrides=overrides)
+    if out is not None:
+        result.save(out)
+    if rrd is not None:
+        from vmgrasp.recording import record_plan
+
+        record_plan(result, rrd)
+    summary = plan_summary(result)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=1))
+    else:
+        typer.echo(render_summary(summary))
+        if out is not None:
+            typer.echo(f"plan written to {out}")
+        if rrd is not None:
+            typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
+
+
+@plan_app.command("cylinder")
+def plan_cylinder(
+    diameter: Annotated[float, typer.Option(help="Cylinder diameter [m].")] = 0.05,
+    height: Annotated[float, typer.Option(help="Cylinder height [m].")] = 0.15,
+    position: Position = "0,0,0",
+    orientation: Orientation = "1,0,0,0",
+    param: ParamOpt = None,
+    out: OutOpt = None,
+    rrd: RrdOpt = None,
+    json_: JsonOpt = False,
+) -> None:
+    """Medium wrap of a cylinder (axis along the template's z)."""
+    _run_plan(_template("cylinder", position, orientation, diameter=diameter, height=height), param, out, rrd, json_)
+
+
+@plan_app.command("sphere")
+def plan_sphere(
+    diameter: Annotated[float, typer.Option(help="Sphere diameter [m].")] = 0.07,
+    position: Position = "0,0,0",
+    orientation: Orientation = "1,0,0,0",
+    param: ParamOpt = None,
+    out: OutOpt = None,
+    rrd: RrdOpt = None,
+    json_: JsonOpt = False,
+) -> None:
+    """Power sphere grasp of a sphere."""
+    _run_plan(_template("sphere", position, orientation, diameter=diameter), param, out, rrd, json_)
+
+
+@plan_app.command("box")
+def plan_box(
+    thickness: Annotated[float, typer.Option(help="Box thickness [m] (local z).")] = 0.02,
+    width: Annotated[float, typer.Option(help="Box width [m] (local x).")] = 0.06,
+    length: Annotated[float, typer.Option(help="Box length [m] (local y).")] = 0.10,
+    position: Position = "0,0,0",
+    orientation: Orientation = "1,0,0,0",
+    param: ParamOpt = None,
+    out: OutOpt = None,
+    rrd: RrdOpt = None,
+    json_: JsonOpt = False,
+) -> None:
+    """Lateral pinch of a flat box."""
+    sizes = dict(thickness=thickness, width=width, length=length)
+    _run_plan(_template("box", position, orientation, **sizes), param, out, rrd, json_)
+
+
+def _export(template, params: list[str] | None, output: Path) -> None:
+    from vmgrasp.export import export_mjcf
+    from vmgrasp.params import parse_overrides
+
+    if not output.parent.exists():
+        _fail(f"directory {output.parent} does not exist")
+    export_mjcf(template, output, overrides=parse_overrides(params or []))
+    typer.echo(f"coupled model written to {output} (open with: python -m mujoco.viewer --mjcf {output})")
+
+
+OutputOpt = Annotated[Path, typer.Option("--output", "-o", help="MJCF file to write.")]
+
+
+@export_app.command("cylinder")
+def export_cylinder(
+    output: OutputOpt,
+    diameter: Annotated[float, typer.Option(help="Cylinder diameter [m].")] = 0.05,
+    height: Annotated[float, typer.Option(help="Cylinder height [m].")] = 0.15,
+    position: Position = "0,0,0",
+    orientation: Orientation = "1,0,0,0",
+    param: ParamOpt = None,
+) -> None:
+    """Export the medium-wrap coupled model of a cylinder."""
+    _export(_template("cylinder", position, orientation, diameter=diameter, height=height), param, output)
+
+
+@export_app.command("sphere")
+def export_sphere(
+    output: OutputOpt,
+    diameter: Annotated[float, typer.Option(help="Sphere diameter [m].")] = 0.07,
+    position: Position = "0,0,0",
+    orientation: Orientation = "1,0,0,0",
+    param: ParamOpt = None,
+) -> None:
+    """Export the power-sphere coupled model of a sphere."""
+    _export(_template("sphere", position, orientation, diameter=diameter), param, output)
+
+
+@export_app.command("box")
+def export_box(
+    output: OutputOpt,
+    thickness: Annotated[float, typer.Option(help="Box thickness [m].")] = 0.02,
+    width: Annotated[float, typer.Option(help="Box width [m].")] = 0.06,
+    length: Annotated[float, typer.Option(help="Box length [m].")] = 0.10,
+    position: Position = "0,0,0",
+    orientation: Orientation = "1,0,0,0",
+    param: ParamOpt = None,
+) -> None:
+    """Export the lateral-pinch coupled model of a flat box."""
+    sizes = dict(thickness=thickness, width=width, length=length)
+    _export(_template("box", position, orientation, **sizes), param, output)
+
+
+def main() -> None:
+    """Entry point: run the app, turning every VmgraspError into one line and exit code 2."""
+    try:
+        app(standalone_mode=False)
+    except VmgraspError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        sys.exit(2)
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except (typer.Abort, KeyboardInterrupt):
+        typer.echo("aborted", err=True)
+        sys.exit(130)
+    except Exception as exc:  # Typer's (vendored click) usage errors
+        if hasattr(exc, "show") and hasattr(exc, "exit_code"):
+            exc.show()
+            sys.exit(2)
+        raise
+
+
+if __name__ == "__main__":
+    main()

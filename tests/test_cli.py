@@ -1,0 +1,81 @@
+import json
+import shutil
+import subprocess
+
+import pytest
+
+import vmgrasp
+
+VMGRASP = shutil.which("vmgrasp")
+pytestmark = pytest.mark.skipif(VMGRASP is None, reason="the vmgrasp command is not installed")
+
+
+def run(*args, cwd=None):
+    return subprocess.run([VMGRASP, *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+
+
+def test_plan_cylinder_defaults(tmp_path):
+    out = tmp_path / "plan.json"
+    r = run("plan", "cylinder", "--diameter", "0.05", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "grasp: medium_wrap on cylinder" in r.stdout
+    assert "final gap" in r.stdout
+    plan = vmgrasp.load_plan(out)
+    assert plan.grasp == "medium_wrap"
+
+
+def test_plan_sphere_json_with_pose_and_param(tmp_path):
+    r = run(
+        "plan",
+        "sphere",
+        "--diameter",
+        "0.07",
+        "--position",
+        "0.1,0,0.2",
+        "--orientation",
+        "z:30",
+        "--param",
+        "c1=0.25",
+        "--json",
+    )
+    assert r.returncode == 0, r.stderr
+    summary = json.loads(r.stdout)
+    assert summary["grasp"] == "power_sphere"
+    assert summary["template"]["position"] == [0.1, 0.0, 0.2]
+    assert set(summary["final_gap_mm"]) >= {"thdistal", "ffdistal"}
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["plan", "cylinder", "--diameter", "-0.05"], "error: cylinder diameter must be positive"),
+        (["plan", "cylinder", "--diameter", "nan"], "error: cylinder diameter must be finite"),
+        (["plan", "cylinder", "--diameter", "0.5"], "outside what the hand can grasp"),
+        (["plan", "sphere", "--param", "bogus=1"], "error: unknown parameter 'bogus'"),
+        (["plan", "sphere", "--param", "k0"], "error: --param expects NAME=VALUE"),
+        (["plan", "cylinder", "--position", "1,2"], "error: --position needs 3"),
+        (["plan", "cylinder", "--orientation", "q:30"], "error: unknown rotation axis 'q'"),
+        (["plan", "box"], "not implemented"),
+        (["plan", "cone"], "No such command 'cone'"),
+    ],
+)
+def test_bad_input_exits_2_without_writing(tmp_path, args, message):
+    out = tmp_path / "plan.json"
+    extra = ["--out", str(out)] if args[1] != "cone" else []
+    r = run(*args, *extra)
+    assert r.returncode == 2
+    assert message in r.stderr
+    if message.startswith("error:"):
+        assert len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_export_mjcf_loads_in_mujoco(tmp_path):
+    import mujoco
+
+    path = tmp_path / "model.xml"
+    r = run("export-mjcf", "cylinder", "--diameter", "0.04", "-o", str(path))
+    assert r.returncode == 0, r.stderr
+    model = mujoco.MjModel.from_xml_path(str(path))
+    assert model.nkey == 1 and model.nu == 14

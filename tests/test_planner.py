@@ -1,0 +1,118 @@
+import mujoco
+import numpy as np
+import pytest
+
+import vmgrasp
+from vmgrasp.errors import PlanningError, TemplateError, UnknownNameError
+
+SIZES = [
+    ("cylinder", 0.03),
+    ("cylinder", 0.05),
+    ("cylinder", 0.07),
+    ("sphere", 0.05),
+    ("sphere", 0.07),
+    ("sphere", 0.09),
+]
+
+# Tolerance on the final skin gap of the distal and middle attracted points: the
+# planned skin rests `squeeze` (4 mm) inside the surface, held there by the ReLU
+# springs against the pull of terminals `pull_depth` (5 mm) deeper; a point counts as
+# at the surface when its skin lies between squeeze + 1 mm inside and 1.5 mm outside
+# (the ReLU damper starts at gamma * z_rest, about 1.5 mm outside the rest).
+INSIDE_TOL = 0.001
+OUTSIDE_TOL = 0.0015
+
+
+@pytest.mark.parametrize("kind, size", SIZES)
+def test_plan_settles_on_the_surface(plan_of, kind, size):
+    plan = plan_of(kind, size)
+    d = plan.diagnostics
+    squeeze = plan.params.squeeze
+    assert d.settled, f"{kind} {size} did not settle within {plan.params.max_time} s"
+    distal = {k: v for k, v in d.final_gap.items() if k.endswith("distal")}
+    assert len(distal) == 5
+    for site, gap in distal.items():
+        assert -squeeze - INSIDE_TOL <= gap <= OUTSIDE_TOL, (site, gap)
+    # no repelled point goes past its rest length by more than a few millimetres
+    assert d.rest_violation < 0.006  # measured 1.4-5.3 mm: transient overshoot at first contact
+    # the planned squeeze is deliberate: no finger deeper than squeeze + 1 mm
+    assert max(d.penetration.values()) <= squeeze + INSIDE_TOL
+    assert d.penetration["palm"] == 0.0
+    assert d.j1_over_j2 < 0.02
+
+
+@pytest.mark.parametrize("kind, size", SIZES)
+def test_plan_is_passive(plan_of, kind, size):
+    d = plan_of(kind, size).diagnostics
+    assert d.energy_growth <= 1e-9
+    assert d.energy_final < 0.2 * d.energy_initial
+
+
+@pytest.mark.parametrize("size", [0.03, 0.05, 0.07])
+def test_medium_wrap_pinches_before_enclosing(plan_of, size):
+    arrival = plan_of("cylinder", size).diagnostics.arrival_time
+    pinch = max(arrival["rh_att_thdistal"], arrival["rh_att_ffdistal"])
+    enclosure = min(arrival["rh_att_rfdistal"], arrival["rh_att_lfdistal"])
+    assert pinch < enclosure
+
+
+def test_plan_shapes_and_fixed_wrist(plan_of):
+    plan = plan_of("cylinder", 0.05)
+    assert plan.q.shape == (len(plan.times), 24)
+    assert plan.times[0] == 0.0 and np.all(np.diff(plan.times) > 0)
+    np.testing.assert_allclose(plan.q[:, :2], 0.0)  # the wrist is held
+    assert np.all(plan.q[-1, 3] > plan.q[0, 3] + 0.5)  # FFJ3 closed
+
+
+def test_determinism(plan_of):
+    again = vmgrasp.plan(vmgrasp.Cylinder(diameter=0.05))
+    np.testing.assert_array_equal(again.q, plan_of("cylinder", 0.05).q)
+
+
+def test_numpy_backend_gives_the_same_plan():
+    template = vmgrasp.Sphere(diameter=0.07)
+    fast = vmgrasp.plan(template, overrides={"max_time": 1.0})
+    slow = vmgrasp.plan(template, overrides={"max_time": 1.0}, backend="numpy")
+    np.testing.assert_allclose(fast.q, slow.q, atol=1e-9)
+
+
+def test_pose_only_moves_the_hand(plan_of):
+    pose = vmgrasp.Pose((0.3, -0.1, 0.2), (0.9238795, 0.0, 0.0, 0.3826834))
+    moved = vmgrasp.plan(vmgrasp.Cylinder(diameter=0.05, pose=pose))
+    np.testing.assert_allclose(moved.q, plan_of("cylinder", 0.05).q, atol=1e-4)
+    assert moved.palm_pose.position != plan_of("cylinder", 0.05).palm_pose.position
+
+
+def test_callback_removed_after_plan(plan_of):
+    plan_of("sphere", 0.07)
+    assert mujoco.get_mjcb_control() is None
+
+
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda: vmgrasp.Cylinder(diameter=-0.05), "must be positive"),
+        (lambda: vmgrasp.Cylinder(diameter=0.0), "must be positive"),
+        (lambda: vmgrasp.Cylinder(diameter=float("nan")), "must be finite"),
+        (lambda: vmgrasp.Sphere(diameter=0.3), "outside what the hand can grasp"),
+        (lambda: vmgrasp.make_template("cone", diameter=0.05), "unknown template kind 'cone'"),
+    ],
+)
+def test_bad_templates(make, message):
+    with pytest.raises((TemplateError, UnknownNameError), match=message):
+        make()
+
+
+def test_unknown_parameter_lists_known_ones():
+    with pytest.raises(UnknownNameError, match="unknown parameter 'stiffness'; known: k_obj"):
+        vmgrasp.plan(vmgrasp.Cylinder(), overrides={"stiffness": 1.0})
+
+
+def test_wrong_grasp_for_template():
+    with pytest.raises(PlanningError, match="plans for a cylinder"):
+        vmgrasp.plan(vmgrasp.Sphere(), grasp="medium_wrap")
+
+
+def test_lateral_pinch_not_yet_available():
+    with pytest.raises(PlanningError, match="not implemented"):
+        vmgrasp.plan(vmgrasp.FlatBox())

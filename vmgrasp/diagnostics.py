@@ -1,0 +1,144 @@
+"""Diagnostics of a plan, computed by replaying the sampled states through MuJoCo."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import mujoco
+import numpy as np
+
+from vmgrasp import force_laws
+from vmgrasp.hand import COUPLED_FINGERS
+
+if TYPE_CHECKING:
+    from vmgrasp.coupled_model import CoupledModel
+    from vmgrasp.planner import Trajectory
+
+ARRIVAL_GAP = 0.001
+"""An attracted point has arrived when its skin is within this distance [m] of the surface."""
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """What a plan reports about itself (lengths in [m], times in [s], energies in [J]).
+
+    Attributes:
+        settled: the settling criterion was met before the time limit.
+        closure_time: simulated time of the plan (until settled or the limit).
+        compute_time: wall-clock time of the whole planning call.
+        step_time: wall-clock time of the stepping alone.
+        steps: simulation steps.
+        final_gap: skin gap of each attracted point to the template surface at the end
+            (negative: the planned skin lies inside the template, the deliberate squeeze).
+        penetration: per finger, the deepest planned skin depth inside the surface at the
+            end, over its repelled points (0 when outside).
+        rest_violation: over the whole plan, how far [m] any repelled point came closer
+            to the core than its rest length.
+        arrival_time: per attracted point, first time its skin came within ARRIVAL_GAP
+            of the surface (None: never).
+        energy_initial: total energy at the start (kinetic + all spring potentials).
+        energy_final: total energy at the end.
+        energy_growth: largest rise of the total energy between two samples.
+        j1_over_j2: largest J1 - J2 over the plan and the coupled fingers (the real hand
+            keeps J1 <= J2; positive values cannot be tracked exactly).
+        backend: the control callback that produced the plan.
+    """
+
+    settled: bool
+    closure_time: float
+    compute_time: float
+    step_time: float
+    steps: int
+    final_gap: dict[str, float]
+    penetration: dict[str, float]
+    rest_violation: float
+    arrival_time: dict[str, float | None]
+    energy_initial: float
+    energy_final: float
+    energy_growth: float
+    j1_over_j2: float
+    backend: str = field(default="native")
+
+    def with_compute_time(self, seconds: float) -> Diagnostics:
+        """A copy with the compute time set."""
+        return dataclasses.replace(self, compute_time=seconds)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return dataclasses.asdict(self)
+
+    @staticmethod
+    def from_dict(data: dict[str, Any]) -> Diagnostics:
+        """Inverse of :meth:`to_dict` (raises TypeError/KeyError on bad input)."""
+        names = {f.name for f in dataclasses.fields(Diagnostics)}
+        return Diagnostics(**{k: v for k, v in data.items() if k in names})
+
+
+def repulsion_energy(coupled: CoupledModel, data: mujoco.MjData) -> float:
+    """Potential [J] stored in the virtual object's ReLU springs."""
+    table = coupled.table
+    dist = coupled.parts.core.distance(data.site_xpos[table.rep_site])
+    return float(np.sum(force_laws.relu_spring_energy(dist, table.rep_rest, table.rep_k)))
+
+
+def total_energy(coupled: CoupledModel, data: mujoco.MjData) -> float:
+    """Kinetic energy plus every spring potential [J] at the state in ``data`` (after mj_forward)."""
+    return float(data.energy[0] + data.energy[1]) + repulsion_energy(coupled, data)
+
+
+def compute_diagnostics(coupled: CoupledModel, traj: Trajectory, *, backend: str) -> Diagnostics:
+    """Replay the trajectory and measure it."""
+    model = coupled.model
+    data = mujoco.MjData(model)
+    parts = coupled.parts
+    core = parts.core
+    att_sites = [model.site(a.site).id for a in parts.attractions]
+    att_skin = np.array([a.skin for a in parts.attractions])
+    rep_sites = coupled.table.rep_site
+    rep_rest = coupled.table.rep_rest
+    energies = np.zeros(len(traj.times))
+    arrival: dict[str, float | None] = {a.site: None for a in parts.attractions}
+    violation = 0.0
+    for k, t in enumerate(traj.times):
+        data.qpos[:] = traj.qpos[k]
+        data.qvel[:] = traj.qvel[k]
+        mujoco.mj_fwdPosition(model, data)
+        mujoco.mj_fwdVelocity(model, data)
+        mujoco.mj_energyPos(model, data)
+        mujoco.mj_energyVel(model, data)
+        energies[k] = total_energy(coupled, data)
+        gaps = core.distance(data.site_xpos[att_sites]) - core.surface - att_skin
+        for a, gap in zip(parts.attractions, gaps, strict=True):
+            if arrival[a.site] is None and gap <= ARRIVAL_GAP:
+                arrival[a.site] = float(t)
+        rep_dist = core.distance(data.site_xpos[rep_sites])
+        violation = max(violation, float(np.max(rep_rest - rep_dist, initial=0.0)))
+    final_gap = {a.site: float(g) for a, g in zip(parts.attractions, gaps, strict=True)}
+    penetration: dict[str, float] = {}
+    for rep, dist in zip(parts.repulsions, rep_dist, strict=True):
+        depth = max(0.0, core.surface + rep.skin - float(dist))
+        penetration[rep.finger] = max(penetration.get(rep.finger, 0.0), depth)
+    q = coupled.hand_q(traj.qpos)
+    from vmgrasp.hand import JOINT_NAMES
+
+    idx = {n: i for i, n in enumerate(JOINT_NAMES)}
+    j1_over_j2 = max(float(np.max(q[:, idx[f"rh_{f}J1"]] - q[:, idx[f"rh_{f}J2"]])) for f in COUPLED_FINGERS)
+    growth = float(np.max(np.diff(energies), initial=0.0))
+    return Diagnostics(
+        settled=traj.settled,
+        closure_time=float(traj.times[-1]),
+        compute_time=0.0,
+        step_time=traj.wall_time,
+        steps=traj.steps,
+        final_gap=final_gap,
+        penetration=penetration,
+        rest_violation=violation,
+        arrival_time=arrival,
+        energy_initial=float(energies[0]),
+        energy_final=float(energies[-1]),
+        energy_growth=growth,
+        j1_over_j2=j1_over_j2,
+        backend=backend,
+    )

@@ -1,0 +1,40 @@
+"""Export of the compiled coupled planning model as MJCF."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import mujoco
+
+from vmgrasp.coupled_model import build_coupled_model
+from vmgrasp.planner import resolve_params
+from vmgrasp.templates import Template
+
+
+def export_mjcf(
+    template: Template, path: str | Path, *, grasp: str | None = None, overrides: dict[str, float] | None = None
+) -> Path:
+    """Write the coupled model (hand at its pre-grasp pose + virtual mechanism) as MJCF.
+
+    The file loads in MuJoCo's own viewer; its keyframe ``pregrasp`` holds the initial
+    state. Without vmgrasp's control callback only the native elements act there (the
+    contractive springs' linear parts, joint and dead-zone springs); the repulsions and
+    the distance-dependent damping are the callback's.
+    """
+    grasp = grasp or template.grasp
+    coupled = build_coupled_model(template, grasp, resolve_params(grasp, None, overrides))
+    xml = coupled.spec.to_xml()
+    mujoco.MjModel.from_xml_string(xml)  # the written file must load on its own
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(xml)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path

@@ -1,0 +1,81 @@
+"""The Shadow Hand model: names, the files it comes from, and the J0 coupling facts."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from vmgrasp.resources import hand_model_path
+
+HAND_NAME = "shadow_hand_right"
+PREFIX = "rh_"
+ROOT_BODY = "rh_forearm"
+PALM_BODY = "rh_palm"
+
+FINGERS = ("ff", "mf", "rf", "lf", "th")
+"""Finger prefixes: first (index), middle, ring, little, thumb."""
+
+JOINT_NAMES: tuple[str, ...] = (
+    "rh_WRJ2", "rh_WRJ1",
+    "rh_FFJ4", "rh_FFJ3", "rh_FFJ2", "rh_FFJ1",
+    "rh_MFJ4", "rh_MFJ3", "rh_MFJ2", "rh_MFJ1",
+    "rh_RFJ4", "rh_RFJ3", "rh_RFJ2", "rh_RFJ1",
+    "rh_LFJ5", "rh_LFJ4", "rh_LFJ3", "rh_LFJ2", "rh_LFJ1",
+    "rh_THJ5", "rh_THJ4", "rh_THJ3", "rh_THJ2", "rh_THJ1",
+)  # fmt: skip
+"""All 24 joints, in the model's order (wrist, then FF, MF, RF, LF, TH)."""
+
+WRIST_JOINTS = ("rh_WRJ2", "rh_WRJ1")
+
+COUPLED_FINGERS = ("FF", "MF", "RF", "LF")
+"""Fingers whose J1 and J2 the real hand drives together as J0 = J1 + J2."""
+
+J0_RANGE = (0.0, 3.1415)
+"""Range [rad] of the commanded J0 = J1 + J2."""
+
+COMMANDED_JOINTS: tuple[str, ...] = tuple(
+    n for n in JOINT_NAMES if not any(n in (f"rh_{f}J1", f"rh_{f}J2") for f in COUPLED_FINGERS)
+) + tuple(f"rh_{f}J0" for f in COUPLED_FINGERS)
+"""The real hand's 20 commands: the two wrist joints, J4 and J3 (and LFJ5) of each
+finger, the thumb's five joints, and J0 = J1 + J2 of each coupled finger."""
+
+SKIN_RADIUS = {
+    "proximal": 0.009,
+    "middle": 0.009,
+    "distal": 0.0085,
+    "tip": 0.0085,
+    "thproximal": 0.0105,
+    "thmiddle": 0.009,
+    "thdistal": 0.0095,
+    "thtip": 0.0095,
+}
+"""Radius [m] of the link's skin around each kind of attracted/repelled site."""
+
+
+def attracted_site(finger: str, phalanx: str) -> str:
+    """Name of the attracted point on ``finger`` ('ff' ... 'th'), ``phalanx`` ('distal' ...)."""
+    return f"rh_att_{finger}{phalanx}"
+
+
+def repelled_site(finger: str, part: str) -> str:
+    """Name of a repelled point, e.g. ``repelled_site('ff', 'tip')``."""
+    return f"rh_rep_{finger}{part}"
+
+
+def skin_radius(site_name: str, model: mujoco.MjModel) -> float:
+    """Radius [m] of the link's skin around a site (the site's size in the model)."""
+    return float(model.site(site_name).size[0])
+
+
+def load_hand_spec() -> mujoco.MjSpec:
+    """A fresh MjSpec of the right hand (every call parses the file again)."""
+    spec = mujoco.MjSpec.from_file(str(hand_model_path()))
+    spec.compiler.degree = False
+    return spec
+
+
+def j0_columns(joint_names: tuple[str, ...] | list[str], q: np.ndarray) -> dict[str, np.ndarray]:
+    """The commanded J0 = J1 + J2 [rad] of each coupled finger, over the rows of ``q``."""
+    index = {n: i for i, n in enumerate(joint_names)}
+    q = np.asarray(q)
+    return {f"rh_{f}J0": q[:, index[f"rh_{f}J1"]] + q[:, index[f"rh_{f}J2"]] for f in COUPLED_FINGERS}
