@@ -173,7 +173,9 @@ def export_box(
 def main() -> None:
     """Entry point: run the app, turning every VmgraspError into one line and exit code 2."""
     try:
-        app(standalone_mode=False)
+        code = app(standalone_mode=False)
+        if isinstance(code, int) and code:
+            sys.exit(code)
     except VmgraspError as exc:
         typer.echo(f"error: {exc}", err=True)
         sys.exit(2)
