@@ -56,7 +56,7 @@ def test_plan_sphere_json_with_pose_and_param(tmp_path):
         (["plan", "cylinder", "--position", "1,2"], "error: --position needs 3"),
         (["plan", "cylinder", "--orientation", "q:30"], "error: unknown rotation axis 'q'"),
         (["plan", "box"], "not implemented"),
-        (["plan", "sphere", "--rrd", "/nonexistent-dir/x.rrd"], "error: --rrd"),
+        (["plan", "sphere", "--rrd", "x.rrd"], "error: --rrd"),
         (["plan", "cone"], "No such command 'cone'"),
     ],
 )
