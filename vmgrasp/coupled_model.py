@@ -152,8 +152,7 @@ def build_coupled_model(template: Template, grasp: str, params: Params) -> Coupl
     qpos0 = model.qpos0.copy()
     for name, value in {**pregrasp.posture, **parts.terminal_qpos}.items():
         qpos0[model.joint(name).qposadr[0]] = value
-    key = spec.add_key(name="pregrasp", qpos=qpos0, time=0.0)
-    del key
+    spec.add_key(name="pregrasp", qpos=qpos0, time=0.0)
     model = spec.compile()
     hand_qpos = np.array(
         [model.joint(n).qposadr[0] if n not in WRIST_JOINTS else -1 for n in JOINT_NAMES], dtype=np.int64

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 
 from vmgrasp import force_laws
-from vmgrasp.hand import COUPLED_FINGERS
+from vmgrasp.hand import COUPLED_FINGERS, JOINT_NAMES
 
 if TYPE_CHECKING:
     from vmgrasp.coupled_model import CoupledModel
@@ -121,8 +121,6 @@ def compute_diagnostics(coupled: CoupledModel, traj: Trajectory, *, backend: str
         depth = max(0.0, core.surface + rep.skin - float(dist))
         penetration[rep.finger] = max(penetration.get(rep.finger, 0.0), depth)
     q = coupled.hand_q(traj.qpos)
-    from vmgrasp.hand import JOINT_NAMES
-
     idx = {n: i for i, n in enumerate(JOINT_NAMES)}
     j1_over_j2 = max(float(np.max(q[:, idx[f"rh_{f}J1"]] - q[:, idx[f"rh_{f}J2"]])) for f in COUPLED_FINGERS)
     growth = float(np.max(np.diff(energies), initial=0.0))

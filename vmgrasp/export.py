@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import mujoco
 
 from vmgrasp.coupled_model import build_coupled_model
+from vmgrasp.plan import write_text_atomic
 from vmgrasp.planner import resolve_params
 from vmgrasp.templates import Template
 
@@ -27,14 +26,5 @@ def export_mjcf(
     coupled = build_coupled_model(template, grasp, resolve_params(grasp, None, overrides))
     xml = coupled.spec.to_xml()
     mujoco.MjModel.from_xml_string(xml)  # the written file must load on its own
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(xml)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    write_text_atomic(path, xml)
+    return Path(path)

@@ -62,9 +62,15 @@ def repelled_site(finger: str, part: str) -> str:
     return f"rh_rep_{finger}{part}"
 
 
-def skin_radius(site_name: str, model: mujoco.MjModel) -> float:
-    """Radius [m] of the link's skin around a site (the site's size in the model)."""
-    return float(model.site(site_name).size[0])
+def skin_radius_of(site: str) -> float:
+    """Radius [m] of the link's skin around an attracted or repelled site, by its name."""
+    part = site.removeprefix("rh_att_").removeprefix("rh_rep_")
+    if part.startswith("th"):
+        return SKIN_RADIUS.get(part, 0.0095)
+    for key in ("proximal", "middle", "distal", "tip"):
+        if part.endswith(key):
+            return SKIN_RADIUS[key]
+    return 0.009
 
 
 def load_hand_spec() -> mujoco.MjSpec:

@@ -167,14 +167,17 @@ class Plan:
 
 
 def write_json_atomic(path: str | Path, obj: Any) -> Path:
-    """Write ``obj`` as JSON to ``path`` via a temporary file, so no half-written file remains."""
+    """Write ``obj`` as JSON to ``path`` atomically, so no half-written file remains."""
+    return write_text_atomic(path, json.dumps(obj, indent=1, allow_nan=False, default=_json_default) + "\n")
+
+
+def write_text_atomic(path: str | Path, text: str) -> Path:
+    """Write ``text`` to ``path`` via a temporary file in the same folder, renamed into place."""
     path = Path(path)
-    text = json.dumps(obj, indent=1, allow_nan=False, default=_json_default)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
     try:
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
-            fh.write("\n")
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -192,31 +192,20 @@ def add_deadzone_spring(
     tendon.springlength = [lower, upper]
 
 
-def add_terminal_body(spec: mujoco.MjSpec, name: str, quat: np.ndarray | None, mass: float) -> mujoco.MjsBody:
-    """A terminal body as a child of the static template body, at the template origin."""
-    parent = spec.body("template")
-    body = parent.add_body(name=name, childclass="terminal")
+def add_terminal(
+    spec: mujoco.MjSpec, name: str, offset: np.ndarray, mass: float, quat: np.ndarray | None = None
+) -> mujoco.MjsBody:
+    """A sliding terminal: a body at the template origin (child of the static ``template``
+    body) carrying a point mass, a marker geom and the site ``name`` at ``offset`` [m] in
+    its frame. The caller adds its slide/hinge joints."""
+    body = spec.body("template").add_body(name=name, childclass="terminal")
     if quat is not None:
         body.quat = np.asarray(quat, dtype=float)
+    offset = np.asarray(offset, dtype=float)
     body.explicitinertial = True
-    return body
-
-
-def set_terminal_inertia(body: mujoco.MjsBody, offset: np.ndarray, mass: float) -> None:
-    """A point-like terminal mass at ``offset`` in the body frame (tiny isotropic inertia)."""
     body.mass = mass
-    body.ipos = np.asarray(offset, dtype=float)
+    body.ipos = offset
     body.inertia = np.full(3, mass * 1e-5)
-
-
-def skin_of(site: str) -> float:
-    """Skin radius [m] of the link around a site, from the site's name."""
-    from vmgrasp.hand import SKIN_RADIUS
-
-    part = site.removeprefix("rh_att_").removeprefix("rh_rep_")
-    if part.startswith("th"):
-        return SKIN_RADIUS.get(part, 0.0095)
-    for key in ("proximal", "middle", "distal", "tip"):
-        if part.endswith(key):
-            return SKIN_RADIUS[key]
-    return 0.009
+    body.add_site(name=name, pos=offset)
+    body.add_geom(pos=offset)
+    return body

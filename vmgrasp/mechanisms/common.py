@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
-from vmgrasp.mechanisms.base import Repulsion, skin_of
+from vmgrasp.hand import skin_radius_of
+from vmgrasp.mechanisms.base import Attraction, MechanismParts, Repulsion, add_contractive
 from vmgrasp.params import Params, stiffness_ij
+from vmgrasp.poses import Pose
 
 FINGER_INDEX = {"lf": 1, "rf": 2, "mf": 3, "ff": 4, "th": 5}
 """i of the scaling law: the little finger is 1, the thumb Nf = 5 (alpha > 1 advances the
@@ -55,15 +58,13 @@ def repulsions(sites: tuple[str, ...], surface: float, squeeze: float) -> list[R
     """Repelled points whose skin rests ``squeeze`` [m] inside a surface at ``surface`` [m]."""
     out = []
     for site in sites:
-        skin = skin_of(site)
+        skin = skin_radius_of(site)
         out.append(Repulsion(site=site, rest=surface + skin - squeeze, skin=skin, finger=finger_of(site)))
     return out
 
 
 def frame_quat(x_axis: np.ndarray, z_axis: np.ndarray) -> np.ndarray:
     """Quaternion (w, x, y, z) of the frame with the given x axis and (orthogonalised) z axis."""
-    import mujoco
-
     x = np.asarray(x_axis, dtype=float)
     x = x / np.linalg.norm(x)
     z = np.asarray(z_axis, dtype=float)
@@ -78,8 +79,42 @@ def frame_quat(x_axis: np.ndarray, z_axis: np.ndarray) -> np.ndarray:
 
 def quat_from_matrix(mat: np.ndarray) -> tuple[float, float, float, float]:
     """Quaternion (w, x, y, z) of a 3x3 rotation matrix."""
-    import mujoco
-
     q = np.zeros(4)
     mujoco.mju_mat2Quat(q, np.asarray(mat, dtype=float).reshape(-1))
     return tuple(q)  # type: ignore[return-value]
+
+
+PALM_SKIN_Y = -0.012
+"""y [m] of the palm's palmar skin in the palm frame."""
+
+SIDE_APPROACH = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
+"""Palm axes (columns) in the template frame for the wraps: x_palm = z_t (thumb towards
+the template's +z), y_palm = -x_t (palm facing +x), z_palm = -y_t (fingers along -y)."""
+
+
+def side_approach_palm(centre_in_palm: np.ndarray) -> Pose:
+    """Palm pose in the template frame that puts the template origin at ``centre_in_palm``
+    [m] (a point of the palm frame), with the side-approach orientation."""
+    origin = -SIDE_APPROACH @ np.asarray(centre_in_palm, dtype=float)
+    return Pose(tuple(origin), quat_from_matrix(SIDE_APPROACH))
+
+
+def attract(
+    spec: mujoco.MjSpec, parts: MechanismParts, params: Params, finger: str, phalanx: str, terminal_site: str
+) -> Attraction:
+    """Join the attracted point of ``finger``/``phalanx`` to a terminal site by a
+    contractive spring of stiffness k_ij, and record it in ``parts``."""
+    site = f"rh_att_{finger}{phalanx}"
+    k = stiffness_for(params, finger, phalanx)
+    name = f"vm_{finger}{phalanx}"
+    add_contractive(spec, name, site, terminal_site, k, params.c0)
+    attraction = Attraction(name, site, terminal_site, finger, phalanx, k, skin_radius_of(site))
+    parts.attractions.append(attraction)
+    return attraction
+
+
+def add_template_geom(spec: mujoco.MjSpec, geom_type: mujoco.mjtGeom, size: list[float]) -> None:
+    """The template's (non-colliding) geom, used for display and the start-clearance check."""
+    geom = spec.body("template").add_geom(name="template_geom", default=spec.find_default("template"))
+    geom.type = geom_type
+    geom.size = size

@@ -20,25 +20,20 @@ import math
 import mujoco
 import numpy as np
 
-from vmgrasp.mechanisms.base import (
-    CORE_LINE,
-    Attraction,
-    Core,
-    Mechanism,
-    MechanismParts,
-    PreGrasp,
-    add_contractive,
-    add_terminal_body,
-    set_terminal_inertia,
-    skin_of,
+from vmgrasp.hand import skin_radius_of
+from vmgrasp.mechanisms.base import CORE_LINE, Core, Mechanism, MechanismParts, PreGrasp, add_terminal
+from vmgrasp.mechanisms.common import (
+    HAND_REPELLED,
+    PALM_SKIN_Y,
+    WRAP_ATTRACTED,
+    add_template_geom,
+    attract,
+    repulsions,
+    side_approach_palm,
 )
-from vmgrasp.mechanisms.common import HAND_REPELLED, WRAP_ATTRACTED, quat_from_matrix, repulsions, stiffness_for
 from vmgrasp.params import Params
-from vmgrasp.poses import Pose
 from vmgrasp.templates import Cylinder, Template
 
-PALM_SKIN_Y = -0.012
-"""y [m] of the palm's palmar skin in the palm frame."""
 PALM_GAP = 0.015
 """Gap [m] between the palm's skin and the cylinder surface at the start."""
 AXIS_Z = 0.085
@@ -53,9 +48,6 @@ OPEN_POSTURE = {
     "rh_THJ1": 0.0,
 }
 
-# Palm axes expressed in the template frame: x_palm = z_t, y_palm = -x_t, z_palm = -y_t.
-_PALM_IN_TEMPLATE = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
-
 
 class MediumWrap(Mechanism):
     """Cylinder -> medium wrap."""
@@ -66,23 +58,20 @@ class MediumWrap(Mechanism):
     def pregrasp(self, template: Template, params: Params) -> PreGrasp:
         assert isinstance(template, Cylinder)
         axis_in_palm = np.array([AXIS_X, PALM_SKIN_Y - PALM_GAP - template.radius, AXIS_Z])
-        origin = -_PALM_IN_TEMPLATE @ axis_in_palm
-        return PreGrasp(palm=Pose(tuple(origin), quat_from_matrix(_PALM_IN_TEMPLATE)), posture=dict(OPEN_POSTURE))
+        return PreGrasp(palm=side_approach_palm(axis_in_palm), posture=dict(OPEN_POSTURE))
 
     def build(self, spec, template, params, sites):
         assert isinstance(template, Cylinder)
         frame = template.pose
-        axis = frame.rotation[:, 2]
-        core = Core(CORE_LINE, np.asarray(frame.position), axis, template.radius)
+        core = Core(CORE_LINE, np.asarray(frame.position), frame.rotation[:, 2], template.radius)
         parts = MechanismParts(core=core, repulsions=repulsions(HAND_REPELLED, template.radius, params.squeeze))
         half = template.height / 2
         for finger, phalanx in WRAP_ATTRACTED:
             site = f"rh_att_{finger}{phalanx}"
-            skin = skin_of(site)
             local = frame.inverse().apply(sites[site])
             name = f"vm_{finger}{phalanx}"
-            radius = template.radius + skin - params.squeeze - params.pull_depth
-            body = add_terminal_body(spec, f"{name}_terminal", None, params.terminal_mass)
+            radius = template.radius + skin_radius_of(site) - params.squeeze - params.pull_depth
+            body = add_terminal(spec, f"{name}_terminal", np.array([radius, 0.0, 0.0]), params.terminal_mass)
             slide = body.add_joint(name=f"{name}_axial", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
             slide.range = [-half, half]
             slide.limited = mujoco.mjtLimited.mjLIMITED_TRUE
@@ -93,15 +82,8 @@ class MediumWrap(Mechanism):
             hinge = body.add_joint(name=f"{name}_angle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
             hinge.limited = mujoco.mjtLimited.mjLIMITED_FALSE
             hinge.damping[0] = params.c_terminal * radius**2
-            body.add_site(name=f"{name}_terminal", pos=[radius, 0, 0])
-            body.add_geom(pos=[radius, 0, 0])
-            set_terminal_inertia(body, np.array([radius, 0, 0]), params.terminal_mass)
             parts.terminal_qpos[slide.name] = axial
             parts.terminal_qpos[hinge.name] = math.atan2(local[1], local[0])
-            k = stiffness_for(params, finger, phalanx)
-            add_contractive(spec, name, site, f"{name}_terminal", k, params.c0)
-            parts.attractions.append(Attraction(name, site, f"{name}_terminal", finger, phalanx, k, skin))
-        geom = spec.body("template").add_geom(name="template_geom", default=spec.find_default("template"))
-        geom.type = mujoco.mjtGeom.mjGEOM_CYLINDER
-        geom.size = [template.radius, half, 0]
+            attract(spec, parts, params, finger, phalanx, f"{name}_terminal")
+        add_template_geom(spec, mujoco.mjtGeom.mjGEOM_CYLINDER, [template.radius, half, 0])
         return parts

@@ -19,29 +19,20 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from vmgrasp.mechanisms.base import (
-    CORE_POINT,
-    Attraction,
-    Core,
-    Mechanism,
-    MechanismParts,
-    PreGrasp,
-    add_contractive,
-    add_terminal_body,
-    set_terminal_inertia,
-    skin_of,
-)
+from vmgrasp.hand import skin_radius_of
+from vmgrasp.mechanisms.base import CORE_POINT, Core, Mechanism, MechanismParts, PreGrasp, add_terminal
 from vmgrasp.mechanisms.common import (
     HAND_REPELLED,
+    PALM_SKIN_Y,
+    SIDE_APPROACH,
     WRAP_ATTRACTED,
+    add_template_geom,
+    attract,
     frame_quat,
-    quat_from_matrix,
     repulsions,
-    stiffness_for,
+    side_approach_palm,
 )
-from vmgrasp.mechanisms.medium_wrap import PALM_SKIN_Y
 from vmgrasp.params import Params
-from vmgrasp.poses import Pose
 from vmgrasp.templates import Sphere, Template
 
 PALM_GAP = 0.015
@@ -50,8 +41,6 @@ CENTRE_Z = 0.08
 """Height [m] of the centre along the fingers, in the palm frame."""
 CENTRE_X = 0.01
 """Offset [m] of the centre towards the thumb side, in the palm frame."""
-
-_PALM_IN_TEMPLATE = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
 
 
 def _spread_targets(params: Params) -> dict[str, float]:
@@ -74,42 +63,31 @@ class PowerSphere(Mechanism):
     def pregrasp(self, template: Template, params: Params) -> PreGrasp:
         assert isinstance(template, Sphere)
         centre = np.array([CENTRE_X, PALM_SKIN_Y - PALM_GAP - template.radius, CENTRE_Z])
-        origin = -_PALM_IN_TEMPLATE @ centre
         posture = {k: v for k, v in _spread_targets(params).items() if k != "rh_THJ5"}
         posture.update({"rh_THJ4": 1.15, "rh_THJ5": -0.4})
-        return PreGrasp(palm=Pose(tuple(origin), quat_from_matrix(_PALM_IN_TEMPLATE)), posture=posture)
+        return PreGrasp(palm=side_approach_palm(centre), posture=posture)
 
     def build(self, spec, template, params, sites):
         assert isinstance(template, Sphere)
-        centre = np.asarray(template.pose.position)
-        core = Core(CORE_POINT, centre, np.zeros(3), template.radius)
+        core = Core(CORE_POINT, np.asarray(template.pose.position), np.zeros(3), template.radius)
         parts = MechanismParts(core=core, repulsions=repulsions(HAND_REPELLED, template.radius, params.squeeze))
         for joint, target in _spread_targets(params).items():
             j = spec.joint(joint)
             j.stiffness[0] = params.k_spread
             j.springref = target
-        # the palm's x axis (fingers' flexion axis) in the template frame
-        palm_x = template.pose.rotation.T @ (template.pose.rotation @ _PALM_IN_TEMPLATE[:, 0])
+        flexion_axis = SIDE_APPROACH[:, 0]  # the palm's x axis in the template frame
         for finger, phalanx in WRAP_ATTRACTED:
             site = f"rh_att_{finger}{phalanx}"
-            skin = skin_of(site)
             local = template.pose.inverse().apply(sites[site])
-            direction = local / np.linalg.norm(local)
             name = f"vm_{finger}{phalanx}"
-            radius = template.radius + skin - params.squeeze - params.pull_depth
-            body = add_terminal_body(spec, f"{name}_terminal", frame_quat(direction, palm_x), params.terminal_mass)
+            radius = template.radius + skin_radius_of(site) - params.squeeze - params.pull_depth
+            quat = frame_quat(local / np.linalg.norm(local), flexion_axis)
+            body = add_terminal(spec, f"{name}_terminal", np.array([radius, 0.0, 0.0]), params.terminal_mass, quat)
             for axis, label in (([0, 0, 1], "flexion"), ([0, 1, 0], "lateral")):
                 hinge = body.add_joint(name=f"{name}_{label}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=axis)
                 hinge.limited = mujoco.mjtLimited.mjLIMITED_FALSE
                 hinge.damping[0] = params.c_terminal * radius**2
                 parts.terminal_qpos[hinge.name] = 0.0
-            body.add_site(name=f"{name}_terminal", pos=[radius, 0, 0])
-            body.add_geom(pos=[radius, 0, 0])
-            set_terminal_inertia(body, np.array([radius, 0, 0]), params.terminal_mass)
-            k = stiffness_for(params, finger, phalanx)
-            add_contractive(spec, name, site, f"{name}_terminal", k, params.c0)
-            parts.attractions.append(Attraction(name, site, f"{name}_terminal", finger, phalanx, k, skin))
-        geom = spec.body("template").add_geom(name="template_geom", default=spec.find_default("template"))
-        geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
-        geom.size = [template.radius, 0, 0]
+            attract(spec, parts, params, finger, phalanx, f"{name}_terminal")
+        add_template_geom(spec, mujoco.mjtGeom.mjGEOM_SPHERE, [template.radius, 0, 0])
         return parts
