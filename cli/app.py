@@ -56,10 +56,8 @@ def _run_plan(template, params: list[str] | None, out: Path | None, rrd: Path | 
     for path in (out, rrd):
         if path is not None and not path.parent.exists():
             _fail(f"directory {path.parent} does not exist")
-    if rrd is not None:
-        _fail("--rrd (Rerun recording) is not implemented in this version")
     overrides = parse_overrides(params or [])
-    result = plan(template, overrides=overrides)
+    result = plan(template, overrides=overrides, rrd=rrd)
     if out is not None:
         result.save(out)
     summary = plan_summary(result)
@@ -69,6 +67,8 @@ def _run_plan(template, params: list[str] | None, out: Path | None, rrd: Path | 
         typer.echo(render_summary(summary))
         if out is not None:
             typer.echo(f"plan written to {out}")
+        if rrd is not None:
+            typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
 
 
 @plan_app.command("cylinder")

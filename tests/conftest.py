@@ -10,6 +10,7 @@ def cached_plan(kind: str, size: float):
     template = {
         "cylinder": lambda: vmgrasp.Cylinder(diameter=size),
         "sphere": lambda: vmgrasp.Sphere(diameter=size),
+        "box": lambda: vmgrasp.FlatBox(thickness=size),
     }[kind]()
     return vmgrasp.plan(template)
 

@@ -55,8 +55,8 @@ def test_plan_sphere_json_with_pose_and_param(tmp_path):
         (["plan", "sphere", "--param", "k0"], "error: --param expects NAME=VALUE"),
         (["plan", "cylinder", "--position", "1,2"], "error: --position needs 3"),
         (["plan", "cylinder", "--orientation", "q:30"], "error: unknown rotation axis 'q'"),
-        (["plan", "box"], "not implemented"),
-        (["plan", "sphere", "--rrd", "x.rrd"], "error: --rrd"),
+        (["plan", "box", "--thickness", "0.08"], "error: box thickness 0.08 m is outside"),
+        (["plan", "sphere", "--rrd", "/nonexistent-dir/x.rrd"], "error: directory /nonexistent-dir does not exist"),
         (["plan", "cone"], "No such command 'cone'"),
     ],
 )
@@ -70,6 +70,31 @@ def test_bad_input_exits_2_without_writing(tmp_path, args, message):
         assert len(r.stderr.strip().splitlines()) == 1
     assert not out.exists()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_plan_writes_rerun_recording(tmp_path):
+    rrd = tmp_path / "plan.rrd"
+    r = run("plan", "cylinder", "--diameter", "0.04", "--rrd", str(rrd), "--param", "max_time=1.5")
+    assert r.returncode == 0, r.stderr
+    assert rrd.stat().st_size > 0 and f"Rerun recording written to {rrd}" in r.stdout
+
+
+def test_planning_does_not_load_rerun():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, vmgrasp; vmgrasp.plan(vmgrasp.Sphere(), overrides={'max_time': 0.2}); "
+        "print('rerun' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"
+
+
+def test_plan_box(tmp_path):
+    r = run("plan", "box", "--thickness", "0.02", "--width", "0.06", "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["grasp"] == "lateral_pinch"
 
 
 def test_export_mjcf_loads_in_mujoco(tmp_path):

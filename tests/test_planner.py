@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 import vmgrasp
+from vmgrasp.coupled_model import build_coupled_model
 from vmgrasp.errors import PlanningError, TemplateError, UnknownNameError
 
 SIZES = [
@@ -30,14 +31,14 @@ def test_plan_settles_on_the_surface(plan_of, kind, size):
     squeeze = plan.params.squeeze
     assert d.settled, f"{kind} {size} did not settle within {plan.params.max_time} s"
     distal = {k: v for k, v in d.final_gap.items() if k.endswith("distal")}
-    assert len(distal) == 5
+    assert len(distal) == (2 if kind == "box" else 5)
     for site, gap in distal.items():
         assert -squeeze - INSIDE_TOL <= gap <= OUTSIDE_TOL, (site, gap)
     # no repelled point goes past its rest length by more than a few millimetres
     assert d.rest_violation < 0.006  # measured 1.4-5.3 mm: transient overshoot at first contact
     # the planned squeeze is deliberate: no finger deeper than squeeze + 1 mm
     assert max(d.penetration.values()) <= squeeze + INSIDE_TOL
-    assert d.penetration["palm"] == 0.0
+    assert d.penetration.get("palm", 0.0) == 0.0
     assert d.j1_over_j2 < 0.02
 
 
@@ -113,6 +114,25 @@ def test_wrong_grasp_for_template():
         vmgrasp.plan(vmgrasp.Sphere(), grasp="medium_wrap")
 
 
-def test_lateral_pinch_not_yet_available():
-    with pytest.raises(PlanningError, match="not implemented"):
-        vmgrasp.plan(vmgrasp.FlatBox())
+def test_lateral_pinch_presses_the_box_between_index_and_thumb(plan_of):
+    plan = plan_of("box", 0.02)
+    gaps = plan.diagnostics.final_gap
+    # the index (on the -z face) and the thumb (on the +z face) both end on the box
+    assert gaps["rh_att_ffdistal"] < 0 and gaps["rh_att_thdistal"] < 0
+    # ... on opposite sides: signed offset along the box normal, from the final posture
+    coupled = build_coupled_model(plan.template, plan.grasp, plan.params)
+    data = mujoco.MjData(coupled.model)
+    ok = coupled.hand_qpos >= 0
+    data.qpos[coupled.hand_qpos[ok]] = plan.q[-1, ok]
+    mujoco.mj_kinematics(coupled.model, data)
+    normal = plan.template.pose.rotation[:, 2]
+    centre = np.asarray(plan.template.pose.position)
+    index_side = (data.site("rh_att_ffdistal").xpos - centre) @ normal
+    thumb_side = (data.site("rh_att_thdistal").xpos - centre) @ normal
+    assert index_side < 0 < thumb_side
+    assert set(gaps) == {"rh_att_ffproximal", "rh_att_ffmiddle", "rh_att_ffdistal", "rh_att_thdistal"}
+
+
+def test_thick_box_outside_the_hands_reach():
+    with pytest.raises(TemplateError, match="outside what the hand can grasp"):
+        vmgrasp.FlatBox(thickness=0.045)

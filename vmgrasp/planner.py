@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -114,6 +115,7 @@ def plan(
     params: Params | None = None,
     overrides: dict[str, float] | None = None,
     backend: str = "native",
+    rrd: str | Path | None = None,
 ) -> Plan:
     """Plan the closing motion of the hand for a template.
 
@@ -124,6 +126,8 @@ def plan(
         params: all parameters; defaults to the grasp type's table.
         overrides: parameter values to change, by name.
         backend: control callback implementation, "native" (compiled) or "numpy".
+        rrd: if given, write a Rerun recording of the plan (hand, template, terminals,
+            virtual elements, joint angles and element forces over time) to this file.
 
     Returns:
         The plan: joint trajectory q(t) of all 24 joints and its diagnostics.
@@ -143,7 +147,7 @@ def plan(
             f"the planning simulation gained {diagnostics.energy_growth:.3g} J of energy (it must be passive)"
         )
     diagnostics = diagnostics.with_compute_time(time.perf_counter() - start)
-    return Plan(
+    result = Plan(
         hand=HAND_NAME,
         grasp=grasp,
         template=template,
@@ -154,3 +158,8 @@ def plan(
         params=params,
         diagnostics=diagnostics,
     )
+    if rrd is not None:
+        from vmgrasp.recording import record_plan  # Rerun is loaded only when recording
+
+        record_plan(result, coupled, traj, rrd)
+    return result

@@ -149,7 +149,7 @@ class FlatBox(Template):
     kind: ClassVar[str] = "box"
     grasp: ClassVar[str] = "lateral_pinch"
     limits: ClassVar[dict[str, tuple[float, float]]] = {
-        "thickness": (0.003, 0.05),
+        "thickness": (0.003, 0.04),
         "width": (0.02, 0.20),
         "length": (0.03, 0.40),
     }

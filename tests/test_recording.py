@@ -1,0 +1,62 @@
+import numpy as np
+import pytest
+
+import vmgrasp
+
+chunk = pytest.importorskip("rerun.chunk")
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    path = tmp_path_factory.mktemp("rrd") / "plan.rrd"
+    plan = vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"max_time": 2.0}, rrd=path)
+    chunks = list(chunk.RrdReader(str(path)).store().stream())
+    return plan, path, chunks
+
+
+def _entities(chunks):
+    return {c.entity_path for c in chunks}
+
+
+def test_recording_holds_the_plan_entities(recorded):
+    plan, path, chunks = recorded
+    assert not list(path.parent.glob(".*.tmp"))
+    entities = _entities(chunks)
+    expected = {
+        "/world/template/shape",
+        "/world/hand/rh_ffdistal",
+        "/world/hand/rh_ffdistal/rh_ffdistal_c",
+        "/world/hand/rh_thmiddle",
+        "/world/terminals",
+        "/world/elements/contractive",
+        "/world/elements/repulsive",
+        "/joints/rh_FFJ3",
+        "/forces/contractive/vm_thdistal",
+        "/forces/repulsive/rh_rep_fftip",
+    }
+    assert expected <= entities
+    assert sum(e.startswith("/joints/") for e in entities) == 24
+
+
+def _column(chunks, entity, component, static=False):
+    for c in chunks:
+        if c.entity_path == entity and c.is_static == static:
+            batch = c.to_record_batch()
+            if component in batch.schema.names:
+                return batch.column(batch.schema.names.index(component)).to_pylist()
+    raise AssertionError(f"{entity}:{component} not recorded")
+
+
+def test_joint_series_match_the_plan(recorded):
+    plan, _, chunks = recorded
+    values = np.array(_column(chunks, "/joints/rh_FFJ3", "Scalars:scalars")).ravel()
+    np.testing.assert_allclose(values, plan.q[:, plan.joint_names.index("rh_FFJ3")])
+
+
+def test_element_lines_per_sample_and_colours(recorded):
+    plan, _, chunks = recorded
+    strips = _column(chunks, "/world/elements/contractive", "LineStrips3D:strips")
+    assert len(strips) == len(plan.times) and len(strips[0]) == 14  # 14 contractive springs
+    red = _column(chunks, "/world/elements/contractive", "LineStrips3D:colors", static=True)
+    blue = _column(chunks, "/world/elements/repulsive", "LineStrips3D:colors", static=True)
+    assert red != blue
