@@ -18,7 +18,7 @@ import vmgrasp
 from vmgrasp.coupled_model import build_coupled_model
 from vmgrasp.params import default_params
 
-CASES = [vmgrasp.Cylinder(diameter=0.05), vmgrasp.Sphere(diameter=0.07)]
+CASES = [vmgrasp.Cylinder(diameter=0.05), vmgrasp.Sphere(diameter=0.07), vmgrasp.FlatBox(thickness=0.02)]
 
 
 def main(repeats: int = 5) -> None:

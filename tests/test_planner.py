@@ -136,3 +136,19 @@ def test_lateral_pinch_presses_the_box_between_index_and_thumb(plan_of):
 def test_thick_box_outside_the_hands_reach():
     with pytest.raises(TemplateError, match="outside what the hand can grasp"):
         vmgrasp.FlatBox(thickness=0.045)
+
+
+def test_calm_runs_count_consecutive_calm_samples():
+    from vmgrasp.planner import _calm_runs
+
+    moving = np.array([0, 0, 1, 0, 0, 0, 1, 0], dtype=bool)
+    np.testing.assert_array_equal(_calm_runs(moving, 3), [4, 5, 0, 1, 2, 3, 0, 1])
+    np.testing.assert_array_equal(_calm_runs(np.zeros(3, dtype=bool), 0), [1, 2, 3])
+
+
+def test_settling_criterion_is_met_at_the_end(plan_of):
+    plan = plan_of("cylinder", 0.05)
+    p = plan.params
+    window = int(np.ceil(p.settle_window * p.sample_rate))
+    speeds = np.abs(np.diff(plan.q[-window - 1 :], axis=0)) * p.sample_rate
+    assert speeds.max() < 2 * p.settle_speed  # finite differences of the calm tail

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+from mujoco import rollout
 
 from vmgrasp.callback import virtual_forces_installed
 from vmgrasp.coupled_model import CoupledModel, build_coupled_model
@@ -18,6 +19,9 @@ from vmgrasp.hand import HAND_NAME, JOINT_NAMES
 from vmgrasp.params import Params, default_params
 from vmgrasp.plan import Plan
 from vmgrasp.templates import Template
+
+CHUNK_TIME = 0.25
+"""Simulated time [s] stepped per mujoco.rollout call between settling checks."""
 
 ENERGY_TOLERANCE = 1e-6
 """Allowed growth [J] of the total energy over a plan before it counts as diverging."""
@@ -67,36 +71,53 @@ def simulate(coupled: CoupledModel, *, backend: str = "native") -> Trajectory:
     n_samples = math.ceil(p.max_time / (steps_per_sample * p.timestep))
     window = max(1, math.ceil(p.settle_window * p.sample_rate))
     hand_dofs = np.array([model.jnt_dofadr[model.joint(n).id] for n in JOINT_NAMES if n in _joint_names(model)])
-    times = np.zeros(n_samples + 1)
-    qpos = np.zeros((n_samples + 1, model.nq))
-    qvel = np.zeros((n_samples + 1, model.nv))
-    qpos[0] = data.qpos
+    state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    chunk_samples = max(1, round(CHUNK_TIME * p.sample_rate))
+    state = np.zeros(mujoco.mj_stateSize(model, state_spec))
+    buffer = np.zeros((1, chunk_samples * steps_per_sample, len(state)))
+    picks = np.arange(steps_per_sample - 1, buffer.shape[1], steps_per_sample)
+    samples = [np.concatenate([[0.0], data.qpos, data.qvel])]
     calm = 0
     settled = False
-    k = 0
     start = time.perf_counter()
     with virtual_forces_installed(model, data, coupled.table, backend):
         mujoco.mj_forward(model, data)
-        for k in range(1, n_samples + 1):
-            mujoco.mj_step(model, data, steps_per_sample)
-            times[k] = data.time
-            qpos[k] = data.qpos
-            qvel[k] = data.qvel
-            if k % 10 == 0 or k == n_samples:
-                _check_health(model, data, qpos[k - 9 : k + 1], qvel[k - 9 : k + 1])
-            calm = calm + 1 if np.max(np.abs(qvel[k, hand_dofs])) < p.settle_speed else 0
-            if calm >= window:
+        mujoco.mj_getState(model, data, state, state_spec)
+        while len(samples) <= n_samples and not settled:
+            # one chunk of open-loop steps in C (mujoco.rollout), no Python per step
+            rollout.rollout(model, data, state[None], nstep=buffer.shape[1], state=buffer,
+                            initial_warmstart=data.qacc_warmstart[None].copy())  # fmt: skip
+            state = buffer[0, -1].copy()
+            chunk = buffer[0, picks, : 1 + model.nq + model.nv]
+            _check_health(data, chunk)
+            chunk = chunk[: n_samples + 1 - len(samples)]
+            speed = np.max(np.abs(chunk[:, 1 + model.nq + hand_dofs]), axis=1)
+            calm_run = _calm_runs(speed >= p.settle_speed, calm)
+            hits = np.nonzero(calm_run >= window)[0]
+            if len(hits):
+                chunk = chunk[: hits[0] + 1]
                 settled = True
-                _check_health(model, data, qpos[: k + 1], qvel[: k + 1])
-                break
+            samples.extend(chunk)
+            calm = int(calm_run[len(chunk) - 1])
     wall = time.perf_counter() - start
-    n = k + 1
-    return Trajectory(times[:n].copy(), qpos[:n].copy(), qvel[:n].copy(), settled, k * steps_per_sample, wall)
+    rows = np.array(samples)
+    nq = model.nq
+    return Trajectory(
+        rows[:, 0], rows[:, 1 : 1 + nq], rows[:, 1 + nq :], settled, (len(rows) - 1) * steps_per_sample, wall
+    )
 
 
-def _check_health(model: mujoco.MjModel, data: mujoco.MjData, qpos: np.ndarray, qvel: np.ndarray) -> None:
-    """Raise PlanningError if the recent samples are non-finite or MuJoCo raised a warning."""
-    if not (np.isfinite(qpos).all() and np.isfinite(qvel).all()):
+def _calm_runs(moving: np.ndarray, calm_before: int) -> np.ndarray:
+    """For each sample, how many consecutive samples up to it were calm (not moving),
+    counting ``calm_before`` calm samples before the first."""
+    index = np.arange(len(moving))
+    last_moving = np.maximum.accumulate(np.where(moving, index, -1))
+    return np.where(last_moving >= 0, index - last_moving, index + 1 + calm_before)
+
+
+def _check_health(data: mujoco.MjData, chunk: np.ndarray) -> None:
+    """Raise PlanningError if recent samples are non-finite or MuJoCo raised a warning."""
+    if not np.isfinite(chunk).all():
         raise PlanningError(f"the planning simulation diverged (non-finite state by t={data.time:.3f} s)")
     warned = [w for w in range(mujoco.mjtWarning.mjNWARNING) if data.warning[w].number > 0]
     if warned:

@@ -103,7 +103,7 @@ class Cylinder(Template):
     kind: ClassVar[str] = "cylinder"
     grasp: ClassVar[str] = "medium_wrap"
     limits: ClassVar[dict[str, tuple[float, float]]] = {
-        "diameter": (0.015, 0.10),
+        "diameter": (0.015, 0.085),
         "height": (0.04, 0.60),
     }
 

@@ -15,7 +15,8 @@ Terminals: each on two slide joints in the face plane, one rest distance off the
 mid-plane: the index's proximal, middle and distal points on the -z face, the thumb's
 distal point on the +z face. Dead-zone springs (k_face) keep the terminals on the face.
 Corner springs (k_corner) drive the index's proximal terminal towards the outer corner
-of the near edge and its distal terminal towards the inner corner (maximising span), and
+of the near edge (at most MAX_SPAN from the inner one) and its distal terminal towards
+the inner corner (maximising span), and
 the thumb's terminal towards the centre of the grasped region, opposite the index (the
 point of the face under the index's middle phalanx at the start; a pull towards the
 box's own centre would drag the thumb away from the index on long boxes). The index
@@ -60,6 +61,9 @@ PINCH_POINT = (-0.055, 0.085)
 """(y, z) [m] in the palm frame of the pinch point under the index's middle phalanx."""
 CORNER_INSET = 0.01
 """Corner targets sit this far [m] inside the face's edges."""
+MAX_SPAN = 0.06
+"""Longest span [m] between the index's corner targets: on wider boxes the outer target
+stays within the curled index's reach instead of pulling it off the face."""
 THUMB_CLEARANCE = 0.008
 """Clearance [m] of the open thumb's skin above the +z face."""
 
@@ -184,7 +188,7 @@ class LateralPinch(Mechanism):
         near_y = -half_l + CORNER_INSET
         pinch = _palm_to_box(template, np.array([0.0, *PINCH_POINT]))
         targets = {
-            ("ff", "proximal"): (half_w - CORNER_INSET, near_y),  # outer corner of the near edge
+            ("ff", "proximal"): (min(half_w - CORNER_INSET, -half_w + MAX_SPAN), near_y),  # outer corner
             ("ff", "distal"): (-half_w + CORNER_INSET, near_y),  # inner corner
             ("th", "distal"): (float(pinch[0]), float(pinch[1])),  # centre of the grasped region
         }
