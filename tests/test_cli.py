@@ -58,6 +58,10 @@ def test_plan_sphere_json_with_pose_and_param(tmp_path):
         (["plan", "box", "--thickness", "0.08"], "error: box thickness 0.08 m is outside"),
         (["plan", "sphere", "--rrd", "/nonexistent-dir/x.rrd"], "error: directory /nonexistent-dir does not exist"),
         (["plan", "cone"], "No such command 'cone'"),
+        (
+            ["plan", "sphere", "--param", "k_obj=1e5", "--param", "timestep=0.01", "--param", "c_max=0"],
+            "error: the planning simulation went unstable",
+        ),
     ],
 )
 def test_bad_input_exits_2_without_writing(tmp_path, args, message):

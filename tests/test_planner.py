@@ -152,3 +152,10 @@ def test_settling_criterion_is_met_at_the_end(plan_of):
     window = int(np.ceil(p.settle_window * p.sample_rate))
     speeds = np.abs(np.diff(plan.q[-window - 1 :], axis=0)) * p.sample_rate
     assert speeds.max() < 2 * p.settle_speed  # finite differences of the calm tail
+
+
+def test_unstable_plan_is_an_error_and_restores_mujoco_state():
+    with pytest.raises(PlanningError, match="went unstable after t="):
+        vmgrasp.plan(vmgrasp.Sphere(), overrides={"k_obj": 1e5, "timestep": 0.01, "c_max": 0.0})
+    assert mujoco.get_mjcb_control() is None
+    assert mujoco.get_mju_user_warning() is None

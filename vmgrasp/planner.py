@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -80,7 +82,7 @@ def simulate(coupled: CoupledModel, *, backend: str = "native") -> Trajectory:
     calm = 0
     settled = False
     start = time.perf_counter()
-    with virtual_forces_installed(model, data, coupled.table, backend):
+    with virtual_forces_installed(model, data, coupled.table, backend), _captured_warnings() as warnings:
         mujoco.mj_forward(model, data)
         mujoco.mj_getState(model, data, state, state_spec)
         while len(samples) <= n_samples and not settled:
@@ -89,7 +91,7 @@ def simulate(coupled: CoupledModel, *, backend: str = "native") -> Trajectory:
                             initial_warmstart=data.qacc_warmstart[None].copy())  # fmt: skip
             state = buffer[0, -1].copy()
             chunk = buffer[0, picks, : 1 + model.nq + model.nv]
-            _check_health(data, chunk)
+            _check_health(data, chunk, warnings, float(samples[-1][0]))
             chunk = chunk[: n_samples + 1 - len(samples)]
             speed = np.max(np.abs(chunk[:, 1 + model.nq + hand_dofs]), axis=1)
             calm_run = _calm_runs(speed >= p.settle_speed, calm)
@@ -115,14 +117,28 @@ def _calm_runs(moving: np.ndarray, calm_before: int) -> np.ndarray:
     return np.where(last_moving >= 0, index - last_moving, index + 1 + calm_before)
 
 
-def _check_health(data: mujoco.MjData, chunk: np.ndarray) -> None:
-    """Raise PlanningError if recent samples are non-finite or MuJoCo raised a warning."""
+@contextmanager
+def _captured_warnings() -> Iterator[list[str]]:
+    """Collect MuJoCo's warning texts instead of printing them; restore the handler after."""
+    previous = mujoco.get_mju_user_warning()
+    texts: list[str] = []
+    mujoco.set_mju_user_warning(lambda text: texts.append(str(text).strip()))
+    try:
+        yield texts
+    finally:
+        mujoco.set_mju_user_warning(previous)
+
+
+def _check_health(data: mujoco.MjData, chunk: np.ndarray, warnings: list[str], t: float) -> None:
+    """Raise PlanningError if a chunk's samples are non-finite or MuJoCo raised a warning
+    (``t``: time [s] of the last sample before the chunk)."""
     if not np.isfinite(chunk).all():
-        raise PlanningError(f"the planning simulation diverged (non-finite state by t={data.time:.3f} s)")
+        raise PlanningError(f"the planning simulation diverged (non-finite state after t={t:.2f} s)")
     warned = [w for w in range(mujoco.mjtWarning.mjNWARNING) if data.warning[w].number > 0]
-    if warned:
+    if warned or warnings:
         names = ", ".join(mujoco.mjtWarning(w).name for w in warned)
-        raise PlanningError(f"the planning simulation went unstable (MuJoCo warning {names} by t={data.time:.3f} s)")
+        detail = f": {warnings[0]}" if warnings else ""
+        raise PlanningError(f"the planning simulation went unstable after t={t:.2f} s ({names}{detail})")
 
 
 def _joint_names(model: mujoco.MjModel) -> set[str]:
