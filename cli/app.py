@@ -48,7 +48,19 @@ def _template(kind: str, position: str, orientation: str, **sizes: float):
     return make_template(kind, pose, **sizes)
 
 
-def _run_plan(template, params: list[str] | None, out: Path | None, rrd: Path | None, as_json: bool) -> None:
+EvaluateOpt = Annotated[bool, typer.Option("--evaluate", help="Also execute the plan on the matched object.")]
+ProtocolOpt = Annotated[str, typer.Option("--protocol", help="Evaluation protocol: lift or shake6.")]
+
+
+def _run_plan(
+    template,
+    params: list[str] | None,
+    out: Path | None,
+    rrd: Path | None,
+    as_json: bool,
+    evaluate: bool = False,
+    protocol: str = "lift",
+) -> None:
     from vmgrasp.params import parse_overrides
     from vmgrasp.planner import plan
     from vmgrasp.summary import plan_summary, render_summary
@@ -57,18 +69,45 @@ def _run_plan(template, params: list[str] | None, out: Path | None, rrd: Path | 
         if path is not None and not path.parent.exists():
             _fail(f"directory {path.parent} does not exist")
     overrides = parse_overrides(params or [])
+    if evaluate:
+        _check_protocol(protocol)
     result = plan(template, overrides=overrides, rrd=rrd)
     if out is not None:
         result.save(out)
     summary = plan_summary(result)
+    evaluation = _evaluate(result, {}, (0.0, 0.0, 0.0), (), protocol, 400.0, 1.0) if evaluate else None
     if as_json:
-        typer.echo(json.dumps(summary, indent=1))
+        typer.echo(json.dumps(summary if evaluation is None else {**summary, "evaluation": evaluation}, indent=1))
     else:
         typer.echo(render_summary(summary))
         if out is not None:
             typer.echo(f"plan written to {out}")
         if rrd is not None:
             typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
+        if evaluation is not None:
+            from vmgrasp.summary import render_outcome
+
+            typer.echo(render_outcome(evaluation))
+
+
+def _check_protocol(protocol: str) -> None:
+    from vmgrasp.errors import UnknownNameError
+    from vmgrasp.evaluate import PROTOCOLS
+
+    if protocol not in PROTOCOLS:
+        raise UnknownNameError("protocol", protocol, PROTOCOLS)
+
+
+def _evaluate(plan_obj, sizes, offset, rotations, protocol, density, friction) -> dict:
+    from vmgrasp.evaluate import evaluate
+    from vmgrasp.objects import object_from_template
+    from vmgrasp.summary import outcome_summary
+
+    obj = object_from_template(
+        plan_obj.template, sizes=sizes, offset=offset, rotations=rotations, density=density, friction=friction
+    )
+    outcome = evaluate(plan_obj, obj, protocol=protocol)
+    return outcome_summary(outcome, obj.shape.to_dict())
 
 
 @plan_app.command("cylinder")
@@ -81,9 +120,12 @@ def plan_cylinder(
     out: OutOpt = None,
     rrd: RrdOpt = None,
     json_: JsonOpt = False,
+    evaluate: EvaluateOpt = False,
+    protocol: ProtocolOpt = "lift",
 ) -> None:
     """Medium wrap of a cylinder (axis along the template's z)."""
-    _run_plan(_template("cylinder", position, orientation, diameter=diameter, height=height), param, out, rrd, json_)
+    template = _template("cylinder", position, orientation, diameter=diameter, height=height)
+    _run_plan(template, param, out, rrd, json_, evaluate, protocol)
 
 
 @plan_app.command("sphere")
@@ -95,9 +137,11 @@ def plan_sphere(
     out: OutOpt = None,
     rrd: RrdOpt = None,
     json_: JsonOpt = False,
+    evaluate: EvaluateOpt = False,
+    protocol: ProtocolOpt = "lift",
 ) -> None:
     """Power sphere grasp of a sphere."""
-    _run_plan(_template("sphere", position, orientation, diameter=diameter), param, out, rrd, json_)
+    _run_plan(_template("sphere", position, orientation, diameter=diameter), param, out, rrd, json_, evaluate, protocol)
 
 
 @plan_app.command("box")
@@ -111,10 +155,12 @@ def plan_box(
     out: OutOpt = None,
     rrd: RrdOpt = None,
     json_: JsonOpt = False,
+    evaluate: EvaluateOpt = False,
+    protocol: ProtocolOpt = "lift",
 ) -> None:
     """Lateral pinch of a flat box."""
     sizes = dict(thickness=thickness, width=width, length=length)
-    _run_plan(_template("box", position, orientation, **sizes), param, out, rrd, json_)
+    _run_plan(_template("box", position, orientation, **sizes), param, out, rrd, json_, evaluate, protocol)
 
 
 def _export(template, params: list[str] | None, output: Path) -> None:
@@ -168,6 +214,43 @@ def export_box(
     """Export the lateral-pinch coupled model of a flat box."""
     sizes = dict(thickness=thickness, width=width, length=length)
     _export(_template("box", position, orientation, **sizes), param, output)
+
+
+@app.command("evaluate")
+def evaluate_command(
+    plan_file: Annotated[Path, typer.Argument(help="A plan file written by 'vmgrasp plan --out'.")],
+    diameter: Annotated[float | None, typer.Option(help="Object diameter [m] (cylinder, sphere).")] = None,
+    height: Annotated[float | None, typer.Option(help="Object height [m] (cylinder).")] = None,
+    thickness: Annotated[float | None, typer.Option(help="Object thickness [m] (box).")] = None,
+    width: Annotated[float | None, typer.Option(help="Object width [m] (box).")] = None,
+    length: Annotated[float | None, typer.Option(help="Object length [m] (box).")] = None,
+    offset: Annotated[str, typer.Option(help="Object offset dx,dy,dz [m] in the template frame.")] = "0,0,0",
+    rotate: Annotated[
+        list[str] | None, typer.Option(help="Object rotation AXIS:DEG about the template's axes (repeatable).")
+    ] = None,
+    protocol: ProtocolOpt = "lift",
+    density: Annotated[float, typer.Option(help="Object density [kg/m^3].")] = 400.0,
+    friction: Annotated[float, typer.Option(help="Object friction coefficient.")] = 1.0,
+    json_: JsonOpt = False,
+) -> None:
+    """Execute a plan open-loop on the simulated physical hand and judge the grasp.
+
+    The object defaults to the template exactly; sizes and pose errors change it. The exit
+    code is 0 whatever the outcome (a failed grasp is a result).
+    """
+    from vmgrasp.objects import parse_rotations
+    from vmgrasp.plan import Plan
+    from vmgrasp.poses import parse_vector
+    from vmgrasp.summary import render_outcome
+
+    _check_protocol(protocol)
+    loaded = Plan.load(plan_file)
+    given = dict(diameter=diameter, height=height, thickness=thickness, width=width, length=length)
+    sizes = {k: v for k, v in given.items() if v is not None}
+    result = _evaluate(
+        loaded, sizes, parse_vector(offset, 3, "--offset"), parse_rotations(rotate or []), protocol, density, friction
+    )
+    typer.echo(json.dumps(result, indent=1) if json_ else render_outcome(result))
 
 
 def main() -> None:

@@ -109,3 +109,46 @@ def test_export_mjcf_loads_in_mujoco(tmp_path):
     assert r.returncode == 0, r.stderr
     model = mujoco.MjModel.from_xml_path(str(path))
     assert model.nkey == 1 and model.nu == 14
+
+
+def test_plan_and_evaluate(tmp_path):
+    out = tmp_path / "plan.json"
+    r = run("plan", "sphere", "--diameter", "0.07", "--out", str(out), "--evaluate")
+    assert r.returncode == 0, r.stderr
+    assert "lift: SUCCESS" in r.stdout
+    r = run("evaluate", str(out), "--diameter", "0.06", "--offset", "0,0.01,0", "--rotate", "z:10", "--json")
+    assert r.returncode == 0, r.stderr
+    result = json.loads(r.stdout)
+    assert result["object"]["diameter"] == 0.06 and result["protocol"] == "lift"
+    assert result["status"] in ("success", "failure", "invalid", "unstable")
+
+
+def test_failed_grasp_exits_0(tmp_path):
+    out = tmp_path / "plan.json"
+    assert run("plan", "cylinder", "--out", str(out)).returncode == 0
+    r = run("evaluate", str(out), "--offset", "0.06,0,0")
+    assert r.returncode == 0 and "lift: FAILURE" in r.stdout
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--diameter", "-0.02"], "error: cylinder diameter must be positive"),
+        (["--thickness", "0.01"], "error: unknown cylinder size 'thickness'"),
+        (["--protocol", "wobble"], "error: unknown protocol 'wobble'"),
+        (["--rotate", "z"], "error: --rotate expects AXIS:DEG"),
+        (["--offset", "1,2"], "error: --offset needs 3"),
+    ],
+)
+def test_evaluate_bad_input(tmp_path, args, message):
+    out = tmp_path / "plan.json"
+    assert run("plan", "cylinder", "--out", str(out), "--param", "max_time=0.5").returncode == 0
+    r = run("evaluate", str(out), *args)
+    assert r.returncode == 2 and message in r.stderr
+
+
+def test_evaluate_malformed_plan(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "vmgrasp.plan/1"}')
+    r = run("evaluate", str(bad))
+    assert r.returncode == 2 and "missing field" in r.stderr and len(r.stderr.strip().splitlines()) == 1

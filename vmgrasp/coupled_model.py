@@ -9,7 +9,7 @@ import numpy as np
 
 from vmgrasp.element_table import ElementTable
 from vmgrasp.errors import PlanningError, UnknownNameError
-from vmgrasp.hand import COUPLED_FINGERS, JOINT_NAMES, PALM_BODY, ROOT_BODY, WRIST_JOINTS
+from vmgrasp.hand import COUPLED_FINGERS, JOINT_NAMES, ROOT_BODY, WRIST_JOINTS, place_hand
 from vmgrasp.mechanisms import MECHANISMS
 from vmgrasp.mechanisms.base import Mechanism, MechanismParts, PreGrasp
 from vmgrasp.params import GRASP_TYPES, Params
@@ -73,12 +73,6 @@ def mechanism_for(grasp: str) -> Mechanism:
     return MECHANISMS[grasp]
 
 
-def _palm_in_forearm(spec: mujoco.MjSpec) -> Pose:
-    wrist = spec.body("rh_wrist")
-    palm = spec.body(PALM_BODY)
-    return Pose(tuple(wrist.pos), tuple(wrist.quat)).compose(Pose(tuple(palm.pos), tuple(palm.quat)))
-
-
 def _strip_to_virtual_hand(spec: mujoco.MjSpec, params: Params) -> None:
     """Replace what belongs to the physical hand: passive joint losses, wrist motion, contacts.
 
@@ -97,17 +91,20 @@ def _strip_to_virtual_hand(spec: mujoco.MjSpec, params: Params) -> None:
 
 
 def _add_j1_j2_coupling(spec: mujoco.MjSpec, params: Params) -> None:
-    """The real hand drives J1 and J2 of each finger through one tendon and keeps J1 <= J2.
+    """The real hand drives J1 and J2 of each finger through one tendon: they move
+    together when unobstructed and J1 never exceeds J2.
 
-    The virtual hand gets a one-sided spring on J1 - J2 (a fixed tendon with a dead band
-    below zero), so the plan stays trackable through the J0 = J1 + J2 command.
+    The virtual hand gets a spring on J1 - J2 (a fixed tendon of rest length 0), so the
+    planned J1 and J2 stay together. A plan with J1 well below J2 would leave the real
+    finger free to curl its distal phalanx further at the same J0 = J1 + J2 command
+    instead of pressing (measured: the planned squeeze was then absorbed).
     """
     for finger in COUPLED_FINGERS:
         tendon = spec.add_tendon(name=f"vm_coupling_{finger}", default=spec.find_default("deadzone"))
         tendon.wrap_joint(f"rh_{finger}J1", 1.0)
         tendon.wrap_joint(f"rh_{finger}J2", -1.0)
         tendon.stiffness[0] = params.k_coupling
-        tendon.springlength = [-10.0, 0.0]
+        tendon.springlength = [0.0, 0.0]
 
 
 def _site_positions(model: mujoco.MjModel, posture: dict[str, float]) -> dict[str, np.ndarray]:
@@ -135,10 +132,7 @@ def build_coupled_model(template: Template, grasp: str, params: Params) -> Coupl
     spec = mujoco.MjSpec.from_file(str(mechanism_skeleton_path(grasp)))
     spec.compiler.degree = False
     spec.option.timestep = params.timestep
-    forearm = palm.compose(_palm_in_forearm(spec).inverse())
-    root = spec.body(ROOT_BODY)
-    root.pos = np.asarray(forearm.position)
-    root.quat = np.asarray(forearm.quaternion)
+    place_hand(spec, palm)
     _strip_to_virtual_hand(spec, params)
     tbody = spec.body("template")
     tbody.pos = np.asarray(template.pose.position)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from vmgrasp.poses import Pose
 from vmgrasp.resources import hand_model_path
 
 HAND_NAME = "shadow_hand_right"
@@ -78,6 +79,26 @@ def load_hand_spec() -> mujoco.MjSpec:
     spec = mujoco.MjSpec.from_file(str(hand_model_path()))
     spec.compiler.degree = False
     return spec
+
+
+def forearm_pose_for_palm(spec: mujoco.MjSpec, palm: Pose) -> Pose:
+    """Pose of the hand's root (forearm) that puts the palm frame at ``palm`` with the
+    wrist joints at zero."""
+    wrist = spec.body("rh_wrist")
+    palm_body = spec.body(PALM_BODY)
+    palm_in_forearm = Pose(tuple(wrist.pos), tuple(wrist.quat)).compose(
+        Pose(tuple(palm_body.pos), tuple(palm_body.quat))
+    )
+    return palm.compose(palm_in_forearm.inverse())
+
+
+def place_hand(spec: mujoco.MjSpec, palm: Pose) -> Pose:
+    """Move the hand's root in ``spec`` so that the palm frame is at ``palm``; return the root's pose."""
+    forearm = forearm_pose_for_palm(spec, palm)
+    root = spec.body(ROOT_BODY)
+    root.pos = np.asarray(forearm.position)
+    root.quat = np.asarray(forearm.quaternion)
+    return forearm
 
 
 def j0_columns(joint_names: tuple[str, ...] | list[str], q: np.ndarray) -> dict[str, np.ndarray]:

@@ -43,6 +43,9 @@ class Params:
     pull_depth: float = _p(
         0.005, "m", "terminals sit this far below the repelled points' rest, so the pull persists", hi=0.03
     )
+    palm_gap: float = _p(
+        0.015, "m", "wraps: gap between the palm's skin and the template at the start", lo=0.002, hi=0.05
+    )
     k_slide: float = _p(0.1, "N/m", "spring pulling cylinder terminals back to their axial start")
     k_spread: float = _p(0.001, "N*m/rad", "power sphere: abduction springs keeping fingers spread")
     spread: float = _p(0.3, "rad", "power sphere: rest spread of the outer fingers' J4")
@@ -53,11 +56,11 @@ class Params:
     c_joint: float = _p(1e-4, "N*m*s/rad", "virtual hand: viscous damping of every finger joint")
     c_terminal: float = _p(0.02, "N*s/m", "viscous drag of the terminals sliding on the surface")
     k_coupling: float = _p(
-        0.05, "N*m/rad", "virtual hand: dead-zone spring keeping J1 <= J2 as the real hand's tendon does"
+        0.05, "N*m/rad", "virtual hand: spring keeping J1 = J2 as the real hand's coupled tendon does"
     )
     terminal_mass: float = _p(0.01, "kg", "mass of each sliding terminal", lo=1e-5)
     timestep: float = _p(0.002, "s", "integration step of the planning simulation", lo=1e-5, hi=0.01)
-    max_time: float = _p(20.0, "s", "simulated time limit of a plan", lo=0.1, hi=120.0)
+    max_time: float = _p(30.0, "s", "simulated time limit of a plan", lo=0.1, hi=120.0)
     settle_speed: float = _p(0.02, "rad/s", "settled when every joint moves slower than this ...")
     settle_window: float = _p(0.3, "s", "... for this long", lo=0.0)
     sample_rate: float = _p(100.0, "Hz", "rate of the samples written to the plan", lo=1.0, hi=1000.0)
@@ -100,10 +103,12 @@ def parameter_names() -> tuple[str, ...]:
 
 
 _DEFAULTS: dict[str, dict[str, float]] = {
-    # The paper's table (method.md, section 5); everything else at the field defaults.
-    "medium_wrap": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01),
-    "power_sphere": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01),
-    "lateral_pinch": dict(k_obj=5.0, c_max=5.0, k0=0.1, alpha=1.0, beta=1.0, c0=0.05, c1=0.1, d=0.005),
+    # The paper's table (method.md, section 5), plus the squeeze chosen by lifting the
+    # matched objects in the physical world (4, 9, 12, 15 mm tried; see the README);
+    # everything else at the field defaults.
+    "medium_wrap": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01, squeeze=0.015),
+    "power_sphere": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01, squeeze=0.015),
+    "lateral_pinch": dict(k_obj=5.0, c_max=5.0, k0=0.1, alpha=1.0, beta=1.0, c0=0.05, c1=0.1, d=0.005, squeeze=0.012),
 }
 
 

@@ -24,6 +24,14 @@ def hand_model_path() -> Path:
     return path
 
 
+def world_skeleton_path() -> Path:
+    """The MJCF skeleton (options, defaults) of the physical evaluation world."""
+    path = _package_dir("vmgrasp.templates_mjcf") / "world.xml"
+    if not path.is_file():
+        raise FileNotFoundError(f"MJCF skeleton missing from the installation: {path}")
+    return path
+
+
 def mechanism_skeleton_path(grasp: str) -> Path:
     """The MJCF skeleton (options, defaults, visuals) of one grasp type's virtual mechanism."""
     path = _package_dir("vmgrasp.templates_mjcf") / f"{grasp}.xml"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from vmgrasp.outcome import Outcome
 from vmgrasp.plan import Plan
 
 
@@ -41,4 +42,40 @@ def render_summary(summary: dict[str, Any]) -> str:
         "planned penetration per finger [mm]: "
         + "  ".join(f"{k} {v:.1f}" for k, v in summary["penetration_mm"].items())
     )
+    return "\n".join(lines)
+
+
+def outcome_summary(outcome: Outcome, obj_description: dict[str, Any]) -> dict[str, Any]:
+    """An evaluation's outcome as a JSON-ready dict, with the object it was run on."""
+    return {"object": obj_description, **outcome.to_dict()}
+
+
+def render_outcome(summary: dict[str, Any]) -> str:
+    """Plain-text rendering of :func:`outcome_summary`."""
+    obj = summary["object"]
+    sizes = ", ".join(f"{k} {v * 100:.1f} cm" for k, v in obj.items() if isinstance(v, float))
+    head = f"{summary['protocol']}: {summary['status'].upper()}"
+    if summary["reason"]:
+        head += f" ({summary['reason']})"
+    lines = [f"object: {obj['kind']} ({sizes})", head]
+    if summary["protocol"] == "lift":
+        lines.append(
+            f"height gained {summary['height_gained'] * 100:.1f} cm, drift during the hold "
+            f"{summary['drift'] * 100:.2f} cm, rotation {summary['rotation']:.1f} deg"
+        )
+    else:
+        lines.append(
+            f"pushes passed {summary['shakes_passed']}/6, largest drift {summary['drift'] * 100:.2f} cm, "
+            f"rotation {summary['rotation']:.1f} deg"
+        )
+    contacts = "  ".join(
+        f"{k} {n} ({summary['normal_force'].get(k, 0.0):.2f} N)" for k, n in summary["contacts"].items()
+    )
+    lines.append(f"contacts at the end of the closure: {contacts or 'none'}")
+    lines.append(f"deepest penetration {summary['deepest_penetration'] * 1000:.2f} mm")
+    if summary["plan_j1_over_j2"] > 0.01:
+        lines.append(
+            f"warning: the plan has J1 > J2 by {summary['plan_j1_over_j2']:.3f} rad; the real hand's J0 "
+            "coupling cannot track it as planned"
+        )
     return "\n".join(lines)

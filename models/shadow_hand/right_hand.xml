@@ -215,4 +215,16 @@
       </body>
     </body>
   </worldbody>
+
+  <!-- Links that overlap at the joints without being parent and child. -->
+  <contact>
+    <exclude body1="rh_palm" body2="rh_ffproximal"/>
+    <exclude body1="rh_palm" body2="rh_mfproximal"/>
+    <exclude body1="rh_palm" body2="rh_rfproximal"/>
+    <exclude body1="rh_lfmetacarpal" body2="rh_lfproximal"/>
+    <exclude body1="rh_palm" body2="rh_thproximal"/>
+    <exclude body1="rh_thbase" body2="rh_thhub"/>
+    <exclude body1="rh_thproximal" body2="rh_thmiddle"/>
+    <exclude body1="rh_thhub" body2="rh_thdistal"/>
+  </contact>
 </mujoco>

@@ -54,12 +54,30 @@ def stiffness_for(params: Params, finger: str, phalanx: str) -> float:
     return stiffness_ij(params, FINGER_INDEX[finger], PHALANX_INDEX[phalanx])
 
 
-def repulsions(sites: tuple[str, ...], surface: float, squeeze: float) -> list[Repulsion]:
-    """Repelled points whose skin rests ``squeeze`` [m] inside a surface at ``surface`` [m]."""
+MIN_REST_FRACTION = 0.5
+"""The rest length never drops below this fraction of surface + skin radius: on thin
+templates the squeeze is capped so that no point is asked to cross the core."""
+
+
+def rest_length(surface: float, skin: float, params: Params) -> float:
+    """Rest length [m] of a repelled point: its skin rests ``squeeze`` inside the surface
+    (capped: at least MIN_REST_FRACTION of surface + skin)."""
+    return max(surface + skin - params.squeeze, MIN_REST_FRACTION * (surface + skin))
+
+
+def terminal_distance(surface: float, skin: float, params: Params) -> float:
+    """Distance [m] of a terminal from the core: ``pull_depth`` below the rest length
+    (at least half the rest length)."""
+    rest = rest_length(surface, skin, params)
+    return max(rest - params.pull_depth, 0.5 * rest)
+
+
+def repulsions(sites: tuple[str, ...], surface: float, params: Params) -> list[Repulsion]:
+    """The repelled points at ``sites`` for a surface ``surface`` [m] from the core."""
     out = []
     for site in sites:
         skin = skin_radius_of(site)
-        out.append(Repulsion(site=site, rest=surface + skin - squeeze, skin=skin, finger=finger_of(site)))
+        out.append(Repulsion(site=site, rest=rest_length(surface, skin, params), skin=skin, finger=finger_of(site)))
     return out
 
 

@@ -44,7 +44,7 @@ from vmgrasp.mechanisms.base import (
     add_deadzone_spring,
     add_terminal,
 )
-from vmgrasp.mechanisms.common import add_template_geom, attract, quat_from_matrix, repulsions
+from vmgrasp.mechanisms.common import add_template_geom, attract, quat_from_matrix, repulsions, terminal_distance
 from vmgrasp.params import Params
 from vmgrasp.poses import Pose
 from vmgrasp.templates import FlatBox, Template
@@ -158,7 +158,7 @@ def thumb_open_posture(box: FlatBox, params: Params) -> dict[str, float]:
     outside = np.linalg.norm(np.maximum(np.abs(sphere_pos - centre) - half, 0.0), axis=2)
     radii = np.array([r for _, _, r in _THUMB_SPHERES])
     clear = above & np.all(outside - radii >= THUMB_CLEARANCE, axis=1)
-    target = np.array([top + skin_radius_of("rh_att_thdistal") - params.squeeze, *PINCH_POINT])
+    target = np.array([top + skin_radius_of("rh_att_thdistal"), *PINCH_POINT])
     error = np.linalg.norm(att_pos - target, axis=1)
     error[~clear] = np.inf
     best = int(np.argmin(error))
@@ -184,7 +184,7 @@ class LateralPinch(Mechanism):
         frame = template.pose
         half_t, half_w, half_l = template.thickness / 2, template.width / 2, template.length / 2
         core = Core(CORE_PLANE, np.asarray(frame.position), frame.rotation[:, 2], half_t)
-        parts = MechanismParts(core=core, repulsions=repulsions(REPELLED, half_t, params.squeeze))
+        parts = MechanismParts(core=core, repulsions=repulsions(REPELLED, half_t, params))
         near_y = -half_l + CORNER_INSET
         pinch = _palm_to_box(template, np.array([0.0, *PINCH_POINT]))
         targets = {
@@ -197,7 +197,7 @@ class LateralPinch(Mechanism):
             site = f"rh_att_{finger}{phalanx}"
             name = f"vm_{finger}{phalanx}"
             side = -1.0 if finger == "ff" else 1.0
-            offset = side * (half_t + skin_radius_of(site) - params.squeeze - params.pull_depth)
+            offset = side * terminal_distance(half_t, skin_radius_of(site), params)
             body = add_terminal(spec, f"{name}_terminal", np.array([0.0, 0.0, offset]), params.terminal_mass)
             local = frame.inverse().apply(sites[site])
             start = np.clip(local[:2], [-half_w, -half_l], [half_w, half_l])

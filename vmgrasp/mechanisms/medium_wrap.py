@@ -3,7 +3,7 @@
 Pre-grasp: the hand approaches the cylinder from its -x side, palm facing +x, thumb
 towards the cylinder's +z end, fingers along -y, straight; the thumb is opposed (THJ4
 near its upper limit) so that it closes over the far side of the cylinder. The axis
-lies ``PALM_GAP`` beyond the palm's skin, level with the base of the proximal
+lies ``palm_gap`` beyond the palm's skin, level with the base of the proximal
 phalanges.
 
 Terminals: per attracted point, a body on the cylinder axis with a slide joint along the
@@ -30,12 +30,11 @@ from vmgrasp.mechanisms.common import (
     attract,
     repulsions,
     side_approach_palm,
+    terminal_distance,
 )
 from vmgrasp.params import Params
 from vmgrasp.templates import Cylinder, Template
 
-PALM_GAP = 0.015
-"""Gap [m] between the palm's skin and the cylinder surface at the start."""
 AXIS_Z = 0.085
 """Height [m] of the cylinder axis along the fingers, in the palm frame."""
 AXIS_X = 0.0
@@ -57,20 +56,20 @@ class MediumWrap(Mechanism):
 
     def pregrasp(self, template: Template, params: Params) -> PreGrasp:
         assert isinstance(template, Cylinder)
-        axis_in_palm = np.array([AXIS_X, PALM_SKIN_Y - PALM_GAP - template.radius, AXIS_Z])
+        axis_in_palm = np.array([AXIS_X, PALM_SKIN_Y - params.palm_gap - template.radius, AXIS_Z])
         return PreGrasp(palm=side_approach_palm(axis_in_palm), posture=dict(OPEN_POSTURE))
 
     def build(self, spec, template, params, sites):
         assert isinstance(template, Cylinder)
         frame = template.pose
         core = Core(CORE_LINE, np.asarray(frame.position), frame.rotation[:, 2], template.radius)
-        parts = MechanismParts(core=core, repulsions=repulsions(HAND_REPELLED, template.radius, params.squeeze))
+        parts = MechanismParts(core=core, repulsions=repulsions(HAND_REPELLED, template.radius, params))
         half = template.height / 2
         for finger, phalanx in WRAP_ATTRACTED:
             site = f"rh_att_{finger}{phalanx}"
             local = frame.inverse().apply(sites[site])
             name = f"vm_{finger}{phalanx}"
-            radius = template.radius + skin_radius_of(site) - params.squeeze - params.pull_depth
+            radius = terminal_distance(template.radius, skin_radius_of(site), params)
             body = add_terminal(spec, f"{name}_terminal", np.array([radius, 0.0, 0.0]), params.terminal_mass)
             slide = body.add_joint(name=f"{name}_axial", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
             slide.range = [-half, half]

@@ -2,7 +2,7 @@
 
 Pre-grasp: as for the medium wrap, the hand approaches from the template's -x side,
 palm facing +x, thumb towards +z, fingers along -y; fingers straight and spread, thumb
-opposed. The centre lies ``PALM_GAP`` beyond the palm's skin, in front of the proximal
+opposed. The centre lies ``palm_gap`` beyond the palm's skin, in front of the proximal
 phalanges.
 
 Terminals: per attracted point, a body at the sphere centre whose x axis points at the
@@ -31,12 +31,11 @@ from vmgrasp.mechanisms.common import (
     frame_quat,
     repulsions,
     side_approach_palm,
+    terminal_distance,
 )
 from vmgrasp.params import Params
 from vmgrasp.templates import Sphere, Template
 
-PALM_GAP = 0.015
-"""Gap [m] between the palm's skin and the sphere at the start."""
 CENTRE_Z = 0.08
 """Height [m] of the centre along the fingers, in the palm frame."""
 CENTRE_X = 0.01
@@ -62,7 +61,7 @@ class PowerSphere(Mechanism):
 
     def pregrasp(self, template: Template, params: Params) -> PreGrasp:
         assert isinstance(template, Sphere)
-        centre = np.array([CENTRE_X, PALM_SKIN_Y - PALM_GAP - template.radius, CENTRE_Z])
+        centre = np.array([CENTRE_X, PALM_SKIN_Y - params.palm_gap - template.radius, CENTRE_Z])
         posture = {k: v for k, v in _spread_targets(params).items() if k != "rh_THJ5"}
         posture.update({"rh_THJ4": 1.15, "rh_THJ5": -0.4})
         return PreGrasp(palm=side_approach_palm(centre), posture=posture)
@@ -70,7 +69,7 @@ class PowerSphere(Mechanism):
     def build(self, spec, template, params, sites):
         assert isinstance(template, Sphere)
         core = Core(CORE_POINT, np.asarray(template.pose.position), np.zeros(3), template.radius)
-        parts = MechanismParts(core=core, repulsions=repulsions(HAND_REPELLED, template.radius, params.squeeze))
+        parts = MechanismParts(core=core, repulsions=repulsions(HAND_REPELLED, template.radius, params))
         for joint, target in _spread_targets(params).items():
             j = spec.joint(joint)
             j.stiffness[0] = params.k_spread
@@ -80,7 +79,7 @@ class PowerSphere(Mechanism):
             site = f"rh_att_{finger}{phalanx}"
             local = template.pose.inverse().apply(sites[site])
             name = f"vm_{finger}{phalanx}"
-            radius = template.radius + skin_radius_of(site) - params.squeeze - params.pull_depth
+            radius = terminal_distance(template.radius, skin_radius_of(site), params)
             quat = frame_quat(local / np.linalg.norm(local), flexion_axis)
             body = add_terminal(spec, f"{name}_terminal", np.array([radius, 0.0, 0.0]), params.terminal_mass, quat)
             for axis, label in (([0, 0, 1], "flexion"), ([0, 1, 0], "lateral")):

@@ -1,0 +1,117 @@
+import ast
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import vmgrasp
+from vmgrasp.evaluate import Case, evaluate, evaluate_many
+from vmgrasp.objects import MeshShape, RealObject, object_from_template
+
+MATCHED = [("cylinder", 0.03), ("cylinder", 0.05), ("cylinder", 0.07), ("sphere", 0.05), ("sphere", 0.07),
+           ("sphere", 0.09), ("box", 0.01), ("box", 0.02), ("box", 0.025)]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def box_plan():
+    return vmgrasp.plan(vmgrasp.FlatBox(thickness=0.025))
+
+
+def _plan(plan_of, kind, size, box_plan):
+    return box_plan if (kind, size) == ("box", 0.025) else plan_of(kind, size)
+
+
+@pytest.mark.parametrize("kind, size", MATCHED)
+def test_matched_object_is_lifted(plan_of, box_plan, kind, size):
+    outcome = evaluate(_plan(plan_of, kind, size, box_plan))
+    assert outcome.status == "success", outcome.reason
+    assert outcome.height_gained > 0.08
+    assert outcome.drift < 0.02 and outcome.rotation < 15
+    assert sum(outcome.contacts.values()) >= 2
+
+
+def test_plan_that_never_closes_fails(plan_of):
+    plan = plan_of("cylinder", 0.05)
+    frozen = dataclasses.replace(plan, q=np.repeat(plan.q[:1], len(plan.times), axis=0))
+    outcome = evaluate(frozen)
+    assert outcome.status == "failure"
+    assert "rose" in outcome.reason and outcome.height_gained < 0.01
+
+
+def test_far_too_large_sphere_fails(plan_of):
+    plan = plan_of("sphere", 0.05)
+    outcome = evaluate(plan, object_from_template(plan.template, sizes={"diameter": 0.11}))
+    assert not outcome.success
+    assert outcome.status == "invalid" and "starts inside" in outcome.reason
+
+
+def test_object_displaced_out_of_the_hand_fails(plan_of):
+    plan = plan_of("cylinder", 0.05)
+    # 6 cm further along the approach direction (the template's +x): beyond the fingertips' reach
+    outcome = evaluate(plan, object_from_template(plan.template, offset=(0.06, 0.0, 0.0)))
+    assert outcome.status == "failure"
+    assert sum(outcome.contacts.values()) == 0
+
+
+def test_batched_equals_one_at_a_time(plan_of):
+    plan = plan_of("cylinder", 0.05)
+    objects = [
+        object_from_template(plan.template),
+        object_from_template(plan.template, sizes={"diameter": 0.04}),
+        object_from_template(plan.template, offset=(0.0, 0.01, 0.0), rotations=[("z", 20.0)]),
+    ]
+    batch = evaluate_many([Case(plan, o) for o in objects], nthread=2)
+    single = [evaluate(plan, o) for o in objects]
+    assert [b.to_dict() for b in batch] == [s.to_dict() for s in single]
+
+
+def test_shake6_reports_six_pushes(plan_of):
+    outcome = evaluate(plan_of("sphere", 0.07), protocol="shake6")
+    assert outcome.protocol == "shake6"
+    assert outcome.shakes_passed == 6 and outcome.success
+
+
+def test_j1_above_j2_is_reported(plan_of):
+    plan = plan_of("cylinder", 0.05)
+    q = plan.q.copy()
+    i1, i2 = plan.joint_names.index("rh_FFJ1"), plan.joint_names.index("rh_FFJ2")
+    q[:, i1] = q[:, i2] + 0.3
+    outcome = evaluate(dataclasses.replace(plan, q=q))
+    assert outcome.plan_j1_over_j2 == pytest.approx(0.3)
+    assert evaluate(plan).plan_j1_over_j2 <= 0.01
+
+
+def test_mesh_object_is_grasped_like_its_primitive(plan_of, tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    plan = plan_of("cylinder", 0.05)
+    path = tmp_path / "cylinder.stl"
+    trimesh.creation.cylinder(radius=0.025, height=0.15, sections=48).export(path)
+    mesh = RealObject(shape=MeshShape(path=str(path), pose=plan.template.pose))
+    outcome = evaluate(plan, mesh)
+    assert outcome.success, outcome.reason
+
+
+def test_unknown_protocol():
+    with pytest.raises(vmgrasp.UnknownNameError, match="unknown protocol 'wobble'; known: lift, shake6"):
+        evaluate_many([], protocol="wobble")
+
+
+def test_the_judge_never_imports_the_planner():
+    """The physical world knows only the plan file and the real hand and object."""
+    package = Path(vmgrasp.__file__).parent
+    forbidden = {
+        "vmgrasp.mechanisms",
+        "vmgrasp.force_laws",
+        "vmgrasp.planner",
+        "vmgrasp.coupled_model",
+        "vmgrasp.native_callback",
+        "vmgrasp.numpy_callback",
+        "vmgrasp.callback",
+        "vmgrasp.element_table",
+    }
+    for name in ("world.py", "evaluate.py", "objects.py", "physical_hand.py", "outcome.py"):
+        tree = ast.parse((package / name).read_text())
+        imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+        imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        assert not {m for m in imported if any(m == f or m.startswith(f + ".") for f in forbidden)}, name
