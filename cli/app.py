@@ -98,7 +98,7 @@ def _check_protocol(protocol: str) -> None:
         raise UnknownNameError("protocol", protocol, PROTOCOLS)
 
 
-def _evaluate(plan_obj, sizes, offset, rotations, protocol, density, friction) -> dict:
+def _evaluate(plan_obj, sizes, offset, rotations, protocol, density, friction, rrd=None) -> dict:
     from vmgrasp.evaluate import evaluate
     from vmgrasp.objects import object_from_template
     from vmgrasp.summary import outcome_summary
@@ -106,7 +106,7 @@ def _evaluate(plan_obj, sizes, offset, rotations, protocol, density, friction) -
     obj = object_from_template(
         plan_obj.template, sizes=sizes, offset=offset, rotations=rotations, density=density, friction=friction
     )
-    outcome = evaluate(plan_obj, obj, protocol=protocol)
+    outcome = evaluate(plan_obj, obj, protocol=protocol, rrd=rrd)
     return outcome_summary(outcome, obj.shape.to_dict())
 
 
@@ -231,6 +231,7 @@ def evaluate_command(
     protocol: ProtocolOpt = "lift",
     density: Annotated[float, typer.Option(help="Object density [kg/m^3].")] = 400.0,
     friction: Annotated[float, typer.Option(help="Object friction coefficient.")] = 1.0,
+    rrd: Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the execution.")] = None,
     json_: JsonOpt = False,
 ) -> None:
     """Execute a plan open-loop on the simulated physical hand and judge the grasp.
@@ -244,13 +245,24 @@ def evaluate_command(
     from vmgrasp.summary import render_outcome
 
     _check_protocol(protocol)
+    if rrd is not None and not rrd.parent.exists():
+        _fail(f"directory {rrd.parent} does not exist")
     loaded = Plan.load(plan_file)
     given = dict(diameter=diameter, height=height, thickness=thickness, width=width, length=length)
     sizes = {k: v for k, v in given.items() if v is not None}
     result = _evaluate(
-        loaded, sizes, parse_vector(offset, 3, "--offset"), parse_rotations(rotate or []), protocol, density, friction
+        loaded,
+        sizes,
+        parse_vector(offset, 3, "--offset"),
+        parse_rotations(rotate or []),
+        protocol,
+        density,
+        friction,
+        rrd,
     )
     typer.echo(json.dumps(result, indent=1) if json_ else render_outcome(result))
+    if rrd is not None and not json_:
+        typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
 
 
 def main() -> None:

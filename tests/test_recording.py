@@ -60,3 +60,27 @@ def test_element_lines_per_sample_and_colours(recorded):
     red = _column(chunks, "/world/elements/contractive", "LineStrips3D:colors", static=True)
     blue = _column(chunks, "/world/elements/repulsive", "LineStrips3D:colors", static=True)
     assert red != blue
+
+
+def test_execution_recording(plan_of, tmp_path):
+    from vmgrasp.evaluate import evaluate
+
+    path = tmp_path / "run.rrd"
+    outcome = evaluate(plan_of("cylinder", 0.05), rrd=path)
+    assert outcome.success
+    chunks = list(chunk.RrdReader(str(path)).store().stream())
+    entities = _entities(chunks)
+    assert {
+        "/world/object",
+        "/world/object/object_geom",
+        "/world/hand/rh_thdistal",
+        "/world/support/support_table",
+        "/world/contacts/points",
+        "/world/contacts/forces",
+        "/outcome",
+    } <= entities
+    points = _column(chunks, "/world/contacts/points", "Points3D:positions")
+    # contacts exist while the object is held (the end of the recording is the hold)
+    assert len(points[-1]) >= 2
+    text = _column(chunks, "/outcome", "TextDocument:text", static=True)
+    assert "status: success" in text[0][0]

@@ -24,6 +24,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -180,9 +181,12 @@ def _contact_summary(world: World, state: np.ndarray) -> tuple[dict[str, int], d
 class _Runner:
     """Chunked open-loop rollouts of a group of cases that share a plan and model sizes."""
 
-    def __init__(self, nthread: int) -> None:
+    def __init__(self, nthread: int, record_stride: int | None = None) -> None:
         self.nthread = max(1, nthread)
         self.pool = rollout.Rollout(nthread=self.nthread) if self.nthread > 1 else None
+        self.record_stride = record_stride
+        self.recorded: list[np.ndarray] = []
+        """With a record stride: every stride-th state of every run, (nbatch, nstate) each."""
 
     def run(self, models, states, schedule: Schedule, first: int, count: int, lift: bool, nsens: int):
         """Roll ``count`` steps from ``states`` (nbatch, nstate); return final states and sensors."""
@@ -202,6 +206,8 @@ class _Runner:
                 self.pool.rollout(models, datas, states, ctrl, **kwargs)
             states = out_state[:, -1].copy()
             sensors[:, done : done + n] = out_sens
+            if self.record_stride:
+                self.recorded.extend(out_state[:, self.record_stride - 1 :: self.record_stride].transpose(1, 0, 2))
             done += n
         return states, sensors
 
@@ -341,8 +347,43 @@ def _evaluate_group(cases: list[Case], worlds: list[World], protocol: str, runne
     return results
 
 
-def evaluate(plan: Plan, obj: RealObject | None = None, *, protocol: str = "lift") -> Outcome:
+RECORD_RATE = 50.0
+"""[Hz] rate of the states written to a Rerun recording of an execution."""
+
+
+def evaluate(
+    plan: Plan, obj: RealObject | None = None, *, protocol: str = "lift", rrd: str | Path | None = None
+) -> Outcome:
     """Execute ``plan`` open-loop on the physical world with ``obj`` (default: the object
-    that matches the template exactly) and judge the grasp under ``protocol``."""
+    that matches the template exactly) and judge the grasp under ``protocol``.
+
+    Args:
+        plan: the plan.
+        obj: the real object.
+        protocol: "lift" or "shake6".
+        rrd: if given, write a Rerun recording of the execution (hand, object, support,
+            contact points and forces over time, the outcome) to this file.
+    """
     obj = obj if obj is not None else object_from_template(plan.template)
-    return evaluate_many([Case(plan, obj)], protocol=protocol)[0]
+    if rrd is None:
+        return evaluate_many([Case(plan, obj)], protocol=protocol)[0]
+    if protocol not in PROTOCOLS:
+        raise UnknownNameError("protocol", protocol, PROTOCOLS)
+    case = Case(plan, obj)
+    world = build_world(plan.palm_pose, obj)
+    overlap = start_overlap(plan, world)
+    stride = max(1, round(1.0 / (RECORD_RATE * world.model.opt.timestep)))
+    runner = _Runner(1, record_stride=stride)
+    if overlap is not None:
+        outcome = _fixed_outcome(case, protocol, "invalid", f"the open hand starts inside: {overlap[0]}")
+        runner.recorded = [initial_state(plan, world)[None]]
+    else:
+        outcome = _evaluate_group([case], [world], protocol, runner)[0]
+    from vmgrasp.recording import record_execution  # Rerun is loaded only when recording
+
+    # the grasp (and lift) run has one trajectory; shake6's pushes follow it one after another
+    single = [r[0] for r in runner.recorded if r.shape[0] == 1]
+    pushes = [r for r in runner.recorded if r.shape[0] > 1]
+    states = single + ([p[k] for k in range(pushes[0].shape[0]) for p in pushes] if pushes else [])
+    record_execution(world, np.array(states), stride * world.model.opt.timestep, outcome, rrd)
+    return outcome
