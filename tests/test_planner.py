@@ -13,13 +13,16 @@ SIZES = [
     ("sphere", 0.05),
     ("sphere", 0.07),
     ("sphere", 0.09),
+    ("box", 0.01),
+    ("box", 0.02),
+    ("box", 0.03),
 ]
 
-# Tolerance on the final skin gap of the distal and middle attracted points: the
-# planned skin rests `squeeze` (4 mm) inside the surface, held there by the ReLU
-# springs against the pull of terminals `pull_depth` (5 mm) deeper; a point counts as
-# at the surface when its skin lies between squeeze + 1 mm inside and 1.5 mm outside
-# (the ReLU damper starts at gamma * z_rest, about 1.5 mm outside the rest).
+# Tolerance on the final skin gap of the distal attracted points: the planned skin
+# rests `squeeze` inside the surface, held there by the ReLU springs against the pull
+# of terminals `pull_depth` deeper; a point counts as at the surface when its skin lies
+# between squeeze + 1 mm inside and 1.5 mm outside (the ReLU damper starts at
+# gamma * z_rest, about 1.5 mm outside the rest).
 INSIDE_TOL = 0.001
 OUTSIDE_TOL = 0.0015
 

@@ -67,8 +67,8 @@ stays within the curled index's reach instead of pulling it off the face."""
 THUMB_CLEARANCE = 0.008
 """Clearance [m] of the open thumb's skin above the +z face."""
 
-INDEX_POSTURE = {"rh_FFJ3": 1.3, "rh_FFJ2": 1.2, "rh_FFJ1": 0.6}
-CURLED_POSTURE = {f"rh_{f}J{j}": v for f in ("MF", "RF", "LF") for j, v in ((3, 1.5), (2, 1.5), (1, 1.0))}
+INDEX_POSTURE = {"rh_FFJ3": 1.3, "rh_FFJ2": 0.9, "rh_FFJ1": 0.9}
+CURLED_POSTURE = {f"rh_{f}J{j}": v for f in ("MF", "RF", "LF") for j, v in ((3, 1.5), (2, 1.25), (1, 1.25))}
 THUMB_GRID = {
     "rh_THJ4": np.round(np.linspace(0.0, 1.2, 13), 3),
     "rh_THJ5": np.round(np.linspace(-1.0, 1.0, 11), 3),
