@@ -1,0 +1,38 @@
+"""Lift and shake6 outcomes of the nine matched objects (template = object).
+
+Run: python benchmarks/matched_objects.py [lift|shake6] [NAME=VALUE ...]
+Plans each template with the defaults (or the given parameter overrides), executes it
+on the object that matches it exactly, and prints one line per case.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import vmgrasp
+from vmgrasp.evaluate import evaluate
+from vmgrasp.params import parse_overrides
+
+TEMPLATES = (
+    [vmgrasp.Cylinder(diameter=d) for d in (0.03, 0.05, 0.07)]
+    + [vmgrasp.Sphere(diameter=d) for d in (0.05, 0.07, 0.09)]
+    + [vmgrasp.FlatBox(thickness=t) for t in (0.01, 0.02, 0.03)]
+)
+
+
+def main(protocol: str, overrides: dict[str, float]) -> None:
+    start = time.perf_counter()
+    passed = 0
+    for template in TEMPLATES:
+        plan = vmgrasp.plan(template, overrides=overrides)
+        outcome = evaluate(plan, protocol=protocol)
+        passed += outcome.success
+        sizes = ", ".join(f"{k} {v * 100:g} cm" for k, v in template.sizes.items())
+        extra = f" pushes {outcome.shakes_passed}/6" if outcome.shakes_passed is not None else ""
+        print(f"{template.kind:<9} {sizes:<45} {outcome.status:<8}{extra} {outcome.reason}")
+    print(f"{passed}/{len(TEMPLATES)} succeeded under {protocol} in {time.perf_counter() - start:.0f} s")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "lift", parse_overrides(sys.argv[2:]))
