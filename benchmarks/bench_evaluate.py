@@ -33,7 +33,7 @@ def main(n: int = 16) -> None:
     ]
     cases = [Case(plan, o) for o in objects]
     world = build_world(plan.palm_pose, objects[0])
-    schedule = Schedule(plan, world)
+    schedule = Schedule(plan, [world])
     steps = schedule.grasp_steps + schedule.lift + schedule.hold
     print(
         f"mujoco {mujoco.__version__}; plan of {plan.times[-1]:.1f} s; {steps} steps per lift evaluation; {n} objects"

@@ -152,3 +152,25 @@ def test_evaluate_malformed_plan(tmp_path):
     bad.write_text('{"format": "vmgrasp.plan/1"}')
     r = run("evaluate", str(bad))
     assert r.returncode == 2 and "missing field" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_sweep_quick_cli(tmp_path):
+    out = tmp_path / "sweep"
+    r = run("sweep", "size", "--quick", "--grasp", "power_sphere", "--out", str(out), "--workers", "2")
+    assert r.returncode == 0, r.stderr
+    assert (out / "results.csv").exists() and (out / "size_tolerance.png").exists() and (out / "report.md").exists()
+    assert "tolerance" in r.stdout
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["sweep", "sizes", "--out", "x"], "error: unknown sweep 'sizes'"),
+        (["sweep", "size", "--out", "x", "--grasp", "fist"], "error: unknown grasp type 'fist'"),
+        (["sweep", "size", "--out", "x", "--protocol", "wobble"], "error: unknown protocol 'wobble'"),
+    ],
+)
+def test_sweep_bad_input(tmp_path, args, message):
+    r = run(*args, cwd=tmp_path)
+    assert r.returncode == 2 and message in r.stderr
+    assert not (tmp_path / "x" / "results.csv").exists()

@@ -71,9 +71,11 @@ class Case:
 
 
 class Schedule:
-    """Servo and arm commands of the protocol for one plan, per simulation step."""
+    """Servo and arm commands of the protocol, per simulation step, for cases that share
+    one joint trajectory (their arm poses may differ)."""
 
-    def __init__(self, plan: Plan, world: World) -> None:
+    def __init__(self, plan: Plan, worlds: Sequence[World]) -> None:
+        world = worlds[0]
         dt = world.model.opt.timestep
         self.dt = dt
         self.settle = round(SETTLE_TIME / dt)
@@ -87,8 +89,8 @@ class Schedule:
         self.commands = commands[:, order]
         lo, hi = world.model.actuator_ctrlrange.T
         self.lo, self.hi = lo, hi
-        self.arm_pos = np.asarray(world.arm_pose.position)
-        self.arm_quat = np.asarray(world.arm_pose.quaternion)
+        self.arm_pos = np.array([w.arm_pose.position for w in worlds])
+        self.arm_quat = np.array([w.arm_pose.quaternion for w in worlds])
 
     @property
     def grasp_steps(self) -> int:
@@ -102,14 +104,18 @@ class Schedule:
         out = np.column_stack([np.interp(t, self.times, self.commands[:, j]) for j in range(self.commands.shape[1])])
         return np.clip(out, self.lo, self.hi)
 
-    def controls(self, first: int, count: int, lift: bool) -> np.ndarray:
-        """Control rows (count, nu + 7) from step ``first``: servo targets, arm position, quaternion."""
+    def controls(self, first: int, count: int, lift: bool, repeat: int = 1) -> np.ndarray:
+        """Control rows (ncase * repeat, count, nu + 7) from step ``first``: servo targets,
+        arm position and quaternion (each case's rows repeated ``repeat`` times)."""
         steps = np.arange(first, first + count)
-        pos = np.tile(self.arm_pos, (count, 1))
+        ncase = len(self.arm_pos)
+        pos = np.repeat(self.arm_pos[:, None, :], count, axis=1)
         if lift:
             s = np.clip((steps - self.grasp_steps + 1) / self.lift, 0.0, 1.0)
-            pos[:, 2] += LIFT_HEIGHT * (3 * s**2 - 2 * s**3)
-        return np.hstack([self.targets(steps), pos, np.tile(self.arm_quat, (count, 1))])
+            pos[:, :, 2] += LIFT_HEIGHT * (3 * s**2 - 2 * s**3)
+        targets = np.broadcast_to(self.targets(steps), (ncase, count, self.commands.shape[1]))
+        quat = np.repeat(self.arm_quat[:, None, :], count, axis=1)
+        return np.repeat(np.concatenate([targets, pos, quat], axis=2), repeat, axis=0)
 
 
 def initial_state(plan: Plan, world: World) -> np.ndarray:
@@ -188,7 +194,7 @@ class _Runner:
         self.recorded: list[np.ndarray] = []
         """With a record stride: every stride-th state of every run, (nbatch, nstate) each."""
 
-    def run(self, models, states, schedule: Schedule, first: int, count: int, lift: bool, nsens: int):
+    def run(self, models, states, schedule: Schedule, first: int, count: int, lift: bool, nsens: int, repeat=1):
         """Roll ``count`` steps from ``states`` (nbatch, nstate); return final states and sensors."""
         nb = len(models)
         datas = [mujoco.MjData(models[0]) for _ in range(self.nthread)]
@@ -196,7 +202,7 @@ class _Runner:
         done = 0
         while done < count:
             n = min(CHUNK_STEPS, count - done)
-            ctrl = schedule.controls(first + done, n, lift)[None]
+            ctrl = schedule.controls(first + done, n, lift, repeat)
             out_state = np.zeros((nb, n, states.shape[1]))
             out_sens = np.zeros((nb, n, nsens))
             kwargs = dict(control_spec=_CONTROL_SPEC, state=out_state, sensordata=out_sens)
@@ -259,7 +265,9 @@ def evaluate_many(cases: Sequence[Case], *, protocol: str = "lift", nthread: int
                                          f"by {overlap[1] * 1000:.1f} mm")  # fmt: skip
             continue
         m = world.model
-        key = (id(case.plan), m.nq, m.nv, m.nu, m.nbody, m.ngeom, m.nsensordata, m.nmesh, m.neq)
+        # cases share a rollout when they share the joint trajectory (a plan moved to another
+        # palm pose keeps its q(t)) and the model sizes
+        key = (id(case.plan.q), id(case.plan.times), m.nq, m.nv, m.nu, m.nbody, m.ngeom, m.nsensordata, m.nmesh)
         groups.setdefault(key, []).append(i)
     runner = _Runner(nthread)
     try:
@@ -285,7 +293,7 @@ def _fixed_outcome(case: Case, protocol: str, status: str, reason: str) -> Outco
 
 def _evaluate_group(cases: list[Case], worlds: list[World], protocol: str, runner: _Runner) -> list[Outcome]:
     plan = cases[0].plan
-    schedule = Schedule(plan, worlds[0])
+    schedule = Schedule(plan, worlds)
     slices = worlds[0].sensor_slices()
     nsens = worlds[0].model.nsensordata
     models = [w.model for w in worlds]
@@ -324,7 +332,9 @@ def _evaluate_group(cases: list[Case], worlds: list[World], protocol: str, runne
     shake_models = [m for w in worlds for m in _shake_models(w)]
     shake_states = np.repeat(grasped, len(SHAKE_DIRECTIONS), axis=0)
     steps = round(SHAKE_TIME / schedule.dt)
-    _, sens_shake = runner.run(shake_models, shake_states, schedule, schedule.grasp_steps - 1 + 0, steps, False, nsens)
+    _, sens_shake = runner.run(
+        shake_models, shake_states, schedule, schedule.grasp_steps, steps, False, nsens, repeat=len(SHAKE_DIRECTIONS)
+    )
     for i, case in enumerate(cases):
         counts, forces, deepest = summaries[i]
         rows = sens_shake[i * 6 : (i + 1) * 6]
