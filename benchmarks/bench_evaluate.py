@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 
 import vmgrasp
-from vmgrasp.evaluate import Case, Schedule, evaluate_many, initial_state
+from vmgrasp.execution import Case, Schedule, evaluate_many, initial_state
 from vmgrasp.objects import object_from_template
 from vmgrasp.world import build_world
 

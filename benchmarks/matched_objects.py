@@ -11,7 +11,7 @@ import sys
 import time
 
 import vmgrasp
-from vmgrasp.evaluate import evaluate
+from vmgrasp.execution import evaluate
 from vmgrasp.params import parse_overrides
 
 TEMPLATES = (

@@ -92,14 +92,14 @@ def _run_plan(
 
 def _check_protocol(protocol: str) -> None:
     from vmgrasp.errors import UnknownNameError
-    from vmgrasp.evaluate import PROTOCOLS
+    from vmgrasp.execution import PROTOCOLS
 
     if protocol not in PROTOCOLS:
         raise UnknownNameError("protocol", protocol, PROTOCOLS)
 
 
 def _evaluate(plan_obj, sizes, offset, rotations, protocol, density, friction, rrd=None) -> dict:
-    from vmgrasp.evaluate import evaluate
+    from vmgrasp.execution import evaluate
     from vmgrasp.objects import object_from_template
     from vmgrasp.summary import outcome_summary
 

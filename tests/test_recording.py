@@ -63,7 +63,7 @@ def test_element_lines_per_sample_and_colours(recorded):
 
 
 def test_execution_recording(plan_of, tmp_path):
-    from vmgrasp.evaluate import evaluate
+    from vmgrasp.execution import evaluate
 
     path = tmp_path / "run.rrd"
     outcome = evaluate(plan_of("cylinder", 0.05), rrd=path)

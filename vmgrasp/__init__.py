@@ -17,6 +17,9 @@ from vmgrasp.errors import (
     UnknownNameError,
     VmgraspError,
 )
+from vmgrasp.execution import Case, evaluate, evaluate_many
+from vmgrasp.objects import MeshShape, RealObject, object_from_template
+from vmgrasp.outcome import Outcome
 from vmgrasp.params import GRASP_TYPES, Params, default_params
 from vmgrasp.plan import Plan
 from vmgrasp.planner import plan
@@ -27,14 +30,18 @@ load_plan = Plan.load
 
 __all__ = [
     "GRASP_TYPES",
+    "Case",
     "Cylinder",
     "FlatBox",
+    "MeshShape",
+    "Outcome",
     "ParameterError",
     "Params",
     "Plan",
     "PlanFileError",
     "PlanningError",
     "Pose",
+    "RealObject",
     "Sphere",
     "Template",
     "TemplateError",
@@ -42,7 +49,10 @@ __all__ = [
     "VmgraspError",
     "__version__",
     "default_params",
+    "evaluate",
+    "evaluate_many",
     "load_plan",
     "make_template",
+    "object_from_template",
     "plan",
 ]

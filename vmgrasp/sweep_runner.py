@@ -14,7 +14,7 @@ import mujoco
 
 from vmgrasp import __version__
 from vmgrasp.errors import VmgraspError
-from vmgrasp.evaluate import Case, evaluate_many
+from vmgrasp.execution import Case, evaluate_many
 from vmgrasp.objects import object_from_template, perturbation
 from vmgrasp.outcome import Outcome
 from vmgrasp.plan import Plan, write_text_atomic

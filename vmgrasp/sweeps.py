@@ -10,7 +10,7 @@ import mujoco
 
 from vmgrasp import __version__
 from vmgrasp.errors import UnknownNameError
-from vmgrasp.evaluate import PROTOCOLS
+from vmgrasp.execution import PROTOCOLS
 from vmgrasp.params import GRASP_TYPES
 from vmgrasp.sweep_plots import pose_chart, size_chart
 from vmgrasp.sweep_report import write_report

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import vmgrasp
-from vmgrasp.evaluate import Case, evaluate, evaluate_many
+from vmgrasp.execution import Case, evaluate, evaluate_many
 from vmgrasp.objects import MeshShape, RealObject, object_from_template
 
 MATCHED = [("cylinder", 0.03), ("cylinder", 0.05), ("cylinder", 0.07), ("sphere", 0.05), ("sphere", 0.07),
@@ -110,7 +110,7 @@ def test_the_judge_never_imports_the_planner():
         "vmgrasp.callback",
         "vmgrasp.element_table",
     }
-    for name in ("world.py", "evaluate.py", "objects.py", "physical_hand.py", "outcome.py"):
+    for name in ("world.py", "execution.py", "objects.py", "physical_hand.py", "outcome.py"):
         tree = ast.parse((package / name).read_text())
         imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
         imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
