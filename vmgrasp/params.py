@@ -39,7 +39,7 @@ class Params:
     c1: float = _p(0.1, "N*s/m", "peak of the distance-dependent damping")
     d: float = _p(0.01, "m", "distance where the exponential damping falls to 20 %", lo=1e-5)
     gamma: float = _p(1.05, "-", "inflation of the virtual object where damping starts", lo=1.0, hi=2.0)
-    squeeze: float = _p(0.004, "m", "depth of the planned skin inside the template surface (grip force)", hi=0.02)
+    squeeze: float = _p(0.004, "m", "depth of the planned skin inside the template surface (grip force)", hi=0.04)
     pull_depth: float = _p(
         0.005, "m", "terminals sit this far below the repelled points' rest, so the pull persists", hi=0.03
     )
@@ -107,7 +107,7 @@ _DEFAULTS: dict[str, dict[str, float]] = {
     # matched objects in the physical world (4, 9, 12, 15 mm tried; see the README);
     # everything else at the field defaults.
     "medium_wrap": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01, squeeze=0.015),
-    "power_sphere": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01, squeeze=0.015),
+    "power_sphere": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01, squeeze=0.02),
     "lateral_pinch": dict(k_obj=5.0, c_max=5.0, k0=0.1, alpha=1.0, beta=1.0, c0=0.05, c1=0.1, d=0.005, squeeze=0.012),
 }
 
