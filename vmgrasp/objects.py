@@ -17,10 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from vmgrasp.errors import TemplateError, UnknownNameError
-from vmgrasp.poses import Pose, quat_from_axis_angle
+from vmgrasp.poses import Pose, parse_axis_angle, quat_from_fixed_axes
 from vmgrasp.templates import Template
-
-_AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,34 +89,13 @@ def parse_rotations(items: Sequence[str]) -> tuple[tuple[str, float], ...]:
     Raises:
         TemplateError, UnknownNameError: for malformed items.
     """
-    out = []
-    for item in items:
-        axis, sep, deg = item.partition(":")
-        axis = axis.strip().lower()
-        if not sep:
-            raise TemplateError(f"--rotate expects AXIS:DEG, got {item!r}")
-        if axis not in _AXES:
-            raise UnknownNameError("rotation axis", axis, _AXES)
-        try:
-            value = float(deg)
-        except ValueError:
-            raise TemplateError(f"--rotate angle in {item!r} is not a number") from None
-        if not math.isfinite(value):
-            raise TemplateError(f"--rotate angle in {item!r} must be finite")
-        out.append((axis, value))
-    return tuple(out)
+    return tuple(parse_axis_angle(item, "--rotate") for item in items)
 
 
 def perturbation(offset: Sequence[float] = (0.0, 0.0, 0.0), rotations: Sequence[tuple[str, float]] = ()) -> Pose:
     """The object's pose relative to the template: a translation [m] along the template's
     axes and rotations [deg] about the template's axes through its centre, applied in order."""
-    q = np.array([1.0, 0.0, 0.0, 0.0])
-    for axis, deg in rotations:
-        if axis not in _AXES:
-            raise UnknownNameError("rotation axis", axis, _AXES)
-        r = quat_from_axis_angle(_AXES[axis], math.radians(deg))
-        q = Pose((0, 0, 0), tuple(r)).compose(Pose((0, 0, 0), tuple(q))).quaternion
-    return Pose(tuple(float(v) for v in offset), tuple(q))
+    return Pose(tuple(float(v) for v in offset), tuple(quat_from_fixed_axes(tuple(rotations))))
 
 
 def object_from_template(

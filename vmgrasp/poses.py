@@ -54,20 +54,42 @@ def parse_orientation(text: str) -> tuple[float, float, float, float]:
     text = text.strip()
     parts = [p.strip() for p in text.split(",") if p.strip()]
     if parts and all(":" in p for p in parts):
-        q = np.array([1.0, 0.0, 0.0, 0.0])
-        for part in parts:
-            axis, _, deg = part.partition(":")
-            axis = axis.strip().lower()
-            if axis not in _AXES:
-                raise UnknownNameError("rotation axis", axis, _AXES)
-            angle = _parse_float(deg, f"angle in {part!r}")
-            r = quat_from_axis_angle(_AXES[axis], math.radians(angle))
-            out = np.zeros(4)
-            mujoco.mju_mulQuat(out, r, q)  # fixed axes: later rotations act on the left
-            q = out
+        q = quat_from_fixed_axes([parse_axis_angle(part, "orientation") for part in parts])
         return normalized_quaternion(q, "orientation")  # type: ignore[return-value]
     values = parse_vector(text, 4, "orientation")
     return normalized_quaternion(values, "orientation")  # type: ignore[return-value]
+
+
+def parse_axis_angle(item: str, what: str) -> tuple[str, float]:
+    """Parse one ``AXIS:DEG`` rotation (``"z:30"``) into (axis, degrees).
+
+    Raises:
+        TemplateError: for a malformed item; UnknownNameError: for an unknown axis.
+    """
+    axis, sep, deg = item.partition(":")
+    axis = axis.strip().lower()
+    if not sep:
+        raise TemplateError(f"{what} expects AXIS:DEG, got {item!r}")
+    if axis not in _AXES:
+        raise UnknownNameError("rotation axis", axis, _AXES)
+    return axis, _parse_float(deg, f"angle in {item!r}")
+
+
+def quat_from_fixed_axes(rotations: list[tuple[str, float]] | tuple[tuple[str, float], ...]) -> np.ndarray:
+    """Quaternion of rotations (axis name, degrees) about fixed axes, applied in order.
+
+    Raises:
+        UnknownNameError: for an unknown axis.
+    """
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    for axis, deg in rotations:
+        if axis not in _AXES:
+            raise UnknownNameError("rotation axis", axis, _AXES)
+        r = quat_from_axis_angle(_AXES[axis], math.radians(deg))
+        out = np.zeros(4)
+        mujoco.mju_mulQuat(out, r, q)  # fixed axes: later rotations act on the left
+        q = out
+    return q
 
 
 def _parse_float(text: str, what: str) -> float:
