@@ -51,9 +51,9 @@ from vmgrasp.templates import FlatBox, Template
 
 INDEX_SIDE_X = 0.042
 """x [m] of the index finger's radial skin in the palm frame (knuckle 0.033 + radius)."""
-FACE_GAP = 0.005
+FACE_GAP = 0.008
 """Gap [m] between the index's radial skin and the box's -z face at the start."""
-EDGE_Y = -0.03
+EDGE_Y = -0.04
 """y [m] of the box's near edge in the palm frame."""
 INNER_Z = 0.045
 """z [m] of the box's inner width edge (towards the wrist) in the palm frame."""
