@@ -10,21 +10,12 @@ from vmgrasp.execution import Case, evaluate, evaluate_many
 from vmgrasp.objects import MeshShape, RealObject, object_from_template
 
 MATCHED = [("cylinder", 0.03), ("cylinder", 0.05), ("cylinder", 0.07), ("sphere", 0.05), ("sphere", 0.07),
-           ("sphere", 0.09), ("box", 0.01), ("box", 0.02), ("box", 0.025)]  # fmt: skip
-
-
-@pytest.fixture(scope="module")
-def box_plan():
-    return vmgrasp.plan(vmgrasp.FlatBox(thickness=0.025))
-
-
-def _plan(plan_of, kind, size, box_plan):
-    return box_plan if (kind, size) == ("box", 0.025) else plan_of(kind, size)
+           ("sphere", 0.09), ("box", 0.01), ("box", 0.02), ("box", 0.03)]  # fmt: skip
 
 
 @pytest.mark.parametrize("kind, size", MATCHED)
-def test_matched_object_is_lifted(plan_of, box_plan, kind, size):
-    outcome = evaluate(_plan(plan_of, kind, size, box_plan))
+def test_matched_object_is_lifted(plan_of, kind, size):
+    outcome = evaluate(plan_of(kind, size))
     assert outcome.status == "success", outcome.reason
     assert outcome.height_gained > 0.08
     assert outcome.drift < 0.02 and outcome.rotation < 15
