@@ -38,7 +38,7 @@ def test_plan_settles_on_the_surface(plan_of, kind, size):
     for site, gap in distal.items():
         assert -squeeze - INSIDE_TOL <= gap <= OUTSIDE_TOL, (site, gap)
     # no repelled point goes past its rest length by more than a few millimetres
-    assert d.rest_violation < 0.006  # measured 1.4-5.3 mm: transient overshoot at first contact
+    assert d.rest_violation < 0.006  # transient overshoot at first contact (measured up to 5.3 mm)
     # the planned squeeze is deliberate: no finger deeper than squeeze + 1 mm
     assert max(d.penetration.values()) <= squeeze + INSIDE_TOL
     assert d.penetration.get("palm", 0.0) == 0.0
