@@ -106,3 +106,24 @@ def test_the_judge_never_imports_the_planner():
         imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
         imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
         assert not {m for m in imported if any(m == f or m.startswith(f + ".") for f in forbidden)}, name
+
+
+@pytest.mark.parametrize("tilt", [10.0, -10.0])
+def test_tilted_cylinder_template_keeps_the_forearm_and_thumb_clear(plan_of, tilt):
+    """A 10 deg tilt in the palm's plane once put the forearm 18 mm into the table (wrist
+    straight) or the open thumb into a 7 cm cylinder; the deviated wrist and the swung-out
+    thumb now leave the open hand clear."""
+    from vmgrasp.execution import start_overlap
+    from vmgrasp.objects import perturbation
+    from vmgrasp.sweep_runner import moved_plan
+    from vmgrasp.world import build_world
+
+    plan = plan_of("cylinder", 0.07)
+    moved = moved_plan(plan, perturbation(rotations=(("x", tilt),)))
+    world = build_world(moved.palm_pose, object_from_template(plan.template), moved.wrist())
+    assert start_overlap(moved, world) is None
+    # the same start with the wrist straight puts the forearm into the table
+    if tilt > 0:
+        straight = build_world(moved.palm_pose, object_from_template(plan.template))
+        overlap = start_overlap(dataclasses.replace(moved, q=np.where(np.arange(24) < 2, 0.0, moved.q)), straight)
+        assert overlap is not None and overlap[0] == "rh_forearm_c in support_table"

@@ -101,3 +101,23 @@ def test_j0_is_j1_plus_j2():
     j0 = j0_columns(JOINT_NAMES, q)
     np.testing.assert_allclose(j0["rh_FFJ0"], [0.0, 0.8])
     assert set(j0) == {"rh_FFJ0", "rh_MFJ0", "rh_RFJ0", "rh_LFJ0"}
+
+
+def test_place_hand_with_a_deviated_wrist_keeps_the_palm_pose():
+    from vmgrasp.hand import load_hand_spec, place_hand
+    from vmgrasp.poses import Pose, quat_from_axis_angle
+
+    palm = Pose((0.1, -0.2, 0.3), tuple(quat_from_axis_angle((1.0, 2.0, 0.5), 0.7)))
+    wrist = {"rh_WRJ2": 0.17, "rh_WRJ1": -0.4}
+    spec = load_hand_spec()
+    forearm = place_hand(spec, palm, wrist)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    for name, angle in wrist.items():
+        data.qpos[model.joint(name).qposadr[0]] = angle
+    mujoco.mj_kinematics(model, data)
+    np.testing.assert_allclose(data.body("rh_palm").xpos, palm.position, atol=1e-12)
+    assert abs(abs(float(np.dot(data.body("rh_palm").xquat, palm.quaternion))) - 1.0) < 1e-12
+    # the forearm moved: 0.17 rad of WRJ2 swings the root about the wrist
+    straight = place_hand(load_hand_spec(), palm)
+    assert np.linalg.norm(np.subtract(forearm.position, straight.position)) > 0.02

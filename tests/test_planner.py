@@ -64,7 +64,8 @@ def test_plan_shapes_and_fixed_wrist(plan_of):
     plan = plan_of("cylinder", 0.05)
     assert plan.q.shape == (len(plan.times), 24)
     assert plan.times[0] == 0.0 and np.all(np.diff(plan.times) > 0)
-    np.testing.assert_allclose(plan.q[:, :2], 0.0)  # the wrist is held
+    # the wrist is held at the pre-grasp's angles: radial deviation at its limit, no flexion
+    np.testing.assert_allclose(plan.q[:, :2], np.tile([0.17, 0.0], (len(plan.times), 1)))
     assert np.all(plan.q[-1, 3] > plan.q[0, 3] + 0.5)  # FFJ3 closed
 
 

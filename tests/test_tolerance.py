@@ -72,3 +72,21 @@ def test_params_failures_lists_the_parameter():
         {"grasp": "power_sphere", "template_size": 0.09, "param": "alpha", "factor": 1.25, "status": "failure",
          "reason": "dropped"}
     ]  # fmt: skip
+
+
+def test_report_judges_the_shared_span_and_shows_each_side(tmp_path):
+    from vmgrasp.sweep_report import write_report
+
+    rows = []
+    # x: every object succeeds -0.5 .. +1.0 cm (span 1.5 cm: the floor, not the aim; not 1.5 cm each side)
+    # y: every object succeeds -0.5 .. +0.5 cm (span 1.0 cm: missed)
+    for size in (0.05, 0.07, 0.09):
+        for v, ok in ((0.0, 1), (0.005, 1), (0.01, 1), (0.015, 0), (-0.005, 1), (-0.01, 0)):
+            rows.append({**_pose_row(size, "x", v, ok), "status": "success" if ok else "failure"})
+        for v, ok in ((0.0, 1), (0.005, 1), (0.01, 0), (-0.005, 1), (-0.01, 0)):
+            rows.append({**_pose_row(size, "y", v, ok), "status": "success" if ok else "failure"})
+    text = write_report(rows, tmp_path / "report.md", protocol="lift", versions="test").read_text()
+    x_line = next(line for line in text.splitlines() if line.startswith("| power_sphere | x |"))
+    y_line = next(line for line in text.splitlines() if line.startswith("| power_sphere | y |"))
+    assert x_line.endswith("| -0.5 to +1.0 cm | 1.5 cm | met | no |")
+    assert y_line.endswith("| -0.5 to +0.5 cm | 1.0 cm | missed | no |")

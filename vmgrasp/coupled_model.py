@@ -9,7 +9,7 @@ import numpy as np
 
 from vmgrasp.element_table import ElementTable
 from vmgrasp.errors import PlanningError, UnknownNameError
-from vmgrasp.hand import COUPLED_FINGERS, JOINT_NAMES, ROOT_BODY, WRIST_JOINTS, place_hand
+from vmgrasp.hand import COUPLED_FINGERS, JOINT_NAMES, ROOT_BODY, WRIST_JOINTS, lock_wrist, place_hand
 from vmgrasp.mechanisms import MECHANISMS
 from vmgrasp.mechanisms.base import Mechanism, MechanismParts, PreGrasp
 from vmgrasp.params import GRASP_TYPES, Params
@@ -52,9 +52,11 @@ class CoupledModel:
     qpos0: np.ndarray
 
     def hand_q(self, qpos: np.ndarray) -> np.ndarray:
-        """The 24 hand joint angles [rad] (wrist at 0) from a qpos vector or rows of them."""
+        """The 24 hand joint angles [rad] (the wrist at its held angles) from a qpos vector or rows of them."""
         qpos = np.atleast_2d(qpos)
         out = np.zeros((qpos.shape[0], len(JOINT_NAMES)))
+        for name, angle in self.pregrasp.wrist.items():
+            out[:, JOINT_NAMES.index(name)] = angle
         ok = self.hand_qpos >= 0
         out[:, ok] = qpos[:, self.hand_qpos[ok]]
         return out
@@ -73,14 +75,14 @@ def mechanism_for(grasp: str) -> Mechanism:
     return MECHANISMS[grasp]
 
 
-def _strip_to_virtual_hand(spec: mujoco.MjSpec, params: Params) -> None:
-    """Replace what belongs to the physical hand: passive joint losses, wrist motion, contacts.
+def _strip_to_virtual_hand(spec: mujoco.MjSpec, params: Params, wrist: dict[str, float]) -> None:
+    """Replace what belongs to the physical hand: passive joint losses, wrist motion (the
+    wrist is locked at the pre-grasp's angles), contacts.
 
     The virtual hand keeps only a light viscous joint damping (c_joint), which lets the
     plan settle once the terminals stop sliding.
     """
-    for name in WRIST_JOINTS:
-        spec.delete(spec.joint(name))
+    lock_wrist(spec, wrist)
     for joint in spec.joints:
         joint.damping[0] = params.c_joint
         joint.armature = 0.0
@@ -132,8 +134,8 @@ def build_coupled_model(template: Template, grasp: str, params: Params) -> Coupl
     spec = mujoco.MjSpec.from_file(str(mechanism_skeleton_path(grasp)))
     spec.compiler.degree = False
     spec.option.timestep = params.timestep
-    place_hand(spec, palm)
-    _strip_to_virtual_hand(spec, params)
+    place_hand(spec, palm, pregrasp.wrist)
+    _strip_to_virtual_hand(spec, params, pregrasp.wrist)
     tbody = spec.body("template")
     tbody.pos = np.asarray(template.pose.position)
     tbody.quat = np.asarray(template.pose.quaternion)

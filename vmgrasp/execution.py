@@ -256,7 +256,7 @@ def evaluate_many(cases: Sequence[Case], *, protocol: str = "lift", nthread: int
     if protocol not in PROTOCOLS:
         raise UnknownNameError("protocol", protocol, PROTOCOLS)
     outcomes: list[Outcome | None] = [None] * len(cases)
-    worlds = [build_world(c.plan.palm_pose, c.obj) for c in cases]
+    worlds = [build_world(c.plan.palm_pose, c.obj, c.plan.wrist()) for c in cases]
     groups: dict[tuple, list[int]] = {}
     for i, (case, world) in enumerate(zip(cases, worlds, strict=True)):
         overlap = start_overlap(case.plan, world)
@@ -380,7 +380,7 @@ def evaluate(
     if protocol not in PROTOCOLS:
         raise UnknownNameError("protocol", protocol, PROTOCOLS)
     case = Case(plan, obj)
-    world = build_world(plan.palm_pose, obj)
+    world = build_world(plan.palm_pose, obj, plan.wrist())
     overlap = start_overlap(plan, world)
     stride = max(1, round(1.0 / (RECORD_RATE * world.model.opt.timestep)))
     runner = _Runner(1, record_stride=stride)

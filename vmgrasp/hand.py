@@ -5,7 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from vmgrasp.poses import Pose
+from vmgrasp.poses import Pose, quat_from_axis_angle
 from vmgrasp.resources import hand_model_path
 
 HAND_NAME = "shadow_hand_right"
@@ -81,24 +81,47 @@ def load_hand_spec() -> mujoco.MjSpec:
     return spec
 
 
-def forearm_pose_for_palm(spec: mujoco.MjSpec, palm: Pose) -> Pose:
+WRIST_AXES = {"rh_WRJ2": ("rh_wrist", (0.0, 1.0, 0.0)), "rh_WRJ1": (PALM_BODY, (1.0, 0.0, 0.0))}
+"""Each wrist joint's body and axis (in that body's frame, through its origin), as in the model."""
+
+
+def wrist_rotation(name: str, angle: float) -> Pose:
+    """The rotation a wrist joint at ``angle`` [rad] adds to its body's frame."""
+    return Pose((0.0, 0.0, 0.0), tuple(quat_from_axis_angle(WRIST_AXES[name][1], angle)))
+
+
+def forearm_pose_for_palm(spec: mujoco.MjSpec, palm: Pose, wrist: dict[str, float] | None = None) -> Pose:
     """Pose of the hand's root (forearm) that puts the palm frame at ``palm`` with the
-    wrist joints at zero."""
-    wrist = spec.body("rh_wrist")
+    wrist joints at ``wrist`` (joint name -> angle [rad]; zero when not named)."""
+    wrist = wrist or {}
+    wrist_body = spec.body("rh_wrist")
     palm_body = spec.body(PALM_BODY)
-    palm_in_forearm = Pose(tuple(wrist.pos), tuple(wrist.quat)).compose(
-        Pose(tuple(palm_body.pos), tuple(palm_body.quat))
+    palm_in_forearm = (
+        Pose(tuple(wrist_body.pos), tuple(wrist_body.quat))
+        .compose(wrist_rotation("rh_WRJ2", wrist.get("rh_WRJ2", 0.0)))
+        .compose(Pose(tuple(palm_body.pos), tuple(palm_body.quat)))
+        .compose(wrist_rotation("rh_WRJ1", wrist.get("rh_WRJ1", 0.0)))
     )
     return palm.compose(palm_in_forearm.inverse())
 
 
-def place_hand(spec: mujoco.MjSpec, palm: Pose) -> Pose:
-    """Move the hand's root in ``spec`` so that the palm frame is at ``palm``; return the root's pose."""
-    forearm = forearm_pose_for_palm(spec, palm)
+def place_hand(spec: mujoco.MjSpec, palm: Pose, wrist: dict[str, float] | None = None) -> Pose:
+    """Move the hand's root in ``spec`` so that the palm frame is at ``palm`` with the wrist
+    joints at ``wrist`` [rad]; return the root's pose."""
+    forearm = forearm_pose_for_palm(spec, palm, wrist)
     root = spec.body(ROOT_BODY)
     root.pos = np.asarray(forearm.position)
     root.quat = np.asarray(forearm.quaternion)
     return forearm
+
+
+def lock_wrist(spec: mujoco.MjSpec, wrist: dict[str, float]) -> None:
+    """Delete the wrist joints from ``spec``, baking their angles [rad] into the bodies."""
+    for name, (body_name, _) in WRIST_AXES.items():
+        body = spec.body(body_name)
+        rotated = Pose(tuple(body.pos), tuple(body.quat)).compose(wrist_rotation(name, wrist.get(name, 0.0)))
+        body.quat = np.asarray(rotated.quaternion)
+        spec.delete(spec.joint(name))
 
 
 def j0_columns(joint_names: tuple[str, ...] | list[str], q: np.ndarray) -> dict[str, np.ndarray]:

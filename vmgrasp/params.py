@@ -107,7 +107,11 @@ _DEFAULTS: dict[str, dict[str, float]] = {
     # matched objects in the physical world (4, 9, 12, 15 mm tried; see the README);
     # everything else at the field defaults.
     "medium_wrap": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01, squeeze=0.015),
-    "power_sphere": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01, squeeze=0.02),
+    # The power sphere starts 12 mm from the palm instead of 15 mm (chosen on held-out 6 and
+    # 8 cm templates: 28/28 size and pose cases held against 24/28).
+    "power_sphere": dict(
+        k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01, squeeze=0.02, palm_gap=0.012
+    ),
     "lateral_pinch": dict(k_obj=5.0, c_max=5.0, k0=0.1, alpha=1.0, beta=1.0, c0=0.05, c1=0.1, d=0.005, squeeze=0.012),
 }
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from vmgrasp.diagnostics import Diagnostics
 from vmgrasp.errors import PlanFileError, VmgraspError
-from vmgrasp.hand import COMMANDED_JOINTS, HAND_NAME, JOINT_NAMES, j0_columns
+from vmgrasp.hand import COMMANDED_JOINTS, HAND_NAME, JOINT_NAMES, WRIST_JOINTS, j0_columns
 from vmgrasp.params import GRASP_TYPES, Params
 from vmgrasp.poses import Pose
 from vmgrasp.templates import Template
@@ -60,6 +60,11 @@ class Plan:
         j0 = self.j0()
         cols = [j0[n] if n in j0 else self.q[:, index[n]] for n in COMMANDED_JOINTS]
         return COMMANDED_JOINTS, np.column_stack(cols)
+
+    def wrist(self) -> dict[str, float]:
+        """The wrist joints' angles [rad] at the start; they place the forearm behind the palm."""
+        index = {n: i for i, n in enumerate(self.joint_names)}
+        return {n: float(self.q[0, index[n]]) for n in WRIST_JOINTS}
 
     def final_posture(self) -> dict[str, float]:
         """The last sample, by joint name [rad]."""

@@ -20,8 +20,8 @@ TARGETS = {
     "translation": (0.015, 0.02),
     "rotation": (25.0, 30.0),
 }
-"""(floor, aim) of the issue: middle templates +-1 cm (aim 1.5 cm); every pose axis 1.5 cm /
-25 deg shared by the three objects (aim 2 cm / 30 deg); no failure under +-25 % params."""
+"""(floor, aim) of the issue: middle templates +-1 cm (aim 1.5 cm); the range shared by the three objects
+spans 1.5 cm / 25 deg on every pose axis (aim 2 cm / 30 deg); no failure under +-25 % params."""
 
 DIFFERENCES = """\
 ## Where the simulation differs from the paper's real hand, and why
@@ -114,11 +114,13 @@ def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: 
         lines += [
             "## Pose errors",
             "",
-            f"Paper: {PAPER['pose']}. Target here: every axis at least 1.5 cm / 25 deg shared by the three "
-            "objects (aim 2 cm / 30 deg), as a half-width on each side of zero.",
+            f"Paper: {PAPER['pose']}. Target here: every axis's range shared by the three objects spans at "
+            "least 1.5 cm / 25 deg (aim 2 cm / 30 deg), the paper's measure. The last column applies the "
+            "stricter reading, the floor on each side of zero.",
             "",
-            "| grasp | axis | per object (template size: interval) | shared by the objects | target |",
-            "|---|---|---|---|---|",
+            "| grasp | axis | per object (template size: interval) | shared by the objects | span | target "
+            "(span) | floor on each side |",
+            "|---|---|---|---|---|---|---|",
         ]
         for (grasp, axis), common in shared.items():
             kind = dict(POSE_AXES[grasp])[axis]
@@ -128,14 +130,17 @@ def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: 
                 if g == grasp and a == axis
             )
             floor, aim = TARGETS[kind]
-            if common is None:
-                verdict = "missed"
-            else:
-                half = min(-common.lo, common.hi)
-                verdict = "met" if half >= floor - 1e-9 else "missed"
-                if half >= aim - 1e-9:
+            span, verdict, sides = 0.0, "missed", "no"
+            if common is not None:
+                span = common.hi - common.lo
+                verdict = "met" if span >= floor - 1e-9 else "missed"
+                if span >= aim - 1e-9:
                     verdict += " (aim met)"
-            lines.append(f"| {grasp} | {axis} | {per} | {_interval(common, kind)} | {verdict} |")
+                sides = "yes" if min(-common.lo, common.hi) >= floor - 1e-9 else "no"
+            span_text = f"{span * 100:.1f} cm" if kind == "translation" else f"{span:.0f} deg"
+            lines.append(
+                f"| {grasp} | {axis} | {per} | {_interval(common, kind)} | {span_text} | {verdict} | {sides} |"
+            )
         lines.append("")
 
     failures = params_failures(rows)

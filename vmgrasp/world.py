@@ -177,11 +177,12 @@ def _add_object(spec: mujoco.MjSpec, obj: RealObject) -> None:
             sensor.refname = extra
 
 
-def build_world(palm: Pose, obj: RealObject) -> World:
-    """Compile the physical world for a plan's palm pose and a real object."""
+def build_world(palm: Pose, obj: RealObject, wrist: dict[str, float] | None = None) -> World:
+    """Compile the physical world for a plan's palm pose, its wrist angles [rad] (zero when
+    not given) and a real object."""
     spec = mujoco.MjSpec.from_file(str(world_skeleton_path()))
     spec.compiler.degree = False
-    arm_pose = place_hand(spec, palm)
+    arm_pose = place_hand(spec, palm, wrist)
     root = spec.body(ROOT_BODY)
     root.add_freejoint(name="rh_root")
     for body in spec.bodies:

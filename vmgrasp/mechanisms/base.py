@@ -34,10 +34,13 @@ class PreGrasp:
     Attributes:
         palm: the palm frame's pose in the template frame.
         posture: open posture, joint name -> angle [rad]; joints not named are at 0.
+        wrist: the wrist joints' angles [rad], held for the whole motion; not named: 0.
+            They place the forearm relative to the palm (the palm pose stays as given).
     """
 
     palm: Pose
     posture: dict[str, float]
+    wrist: dict[str, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

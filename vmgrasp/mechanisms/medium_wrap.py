@@ -2,7 +2,8 @@
 
 Pre-grasp: the hand approaches the cylinder from its -x side, palm facing +x, thumb
 towards the cylinder's +z end, fingers along -y, straight; the thumb is opposed (THJ4
-near its upper limit) so that it closes over the far side of the cylinder. The axis
+near its upper limit) so that it closes over the far side of the cylinder, and the
+wrist is deviated radially so that the forearm rises behind the hand. The axis
 lies ``palm_gap`` beyond the palm's skin, level with the base of the proximal
 phalanges.
 
@@ -40,12 +41,19 @@ AXIS_Z = 0.085
 AXIS_X = 0.0
 """Position [m] of the cylinder's centre along the palm's x axis (thumb side +)."""
 
+WRIST = {"rh_WRJ2": 0.17}
+"""Wrist angles [rad] held during the grasp. WRJ2 at its radial limit raises the forearm
+away from the cylinder's support: with the wrist straight, the forearm (which reaches
+30 cm behind the axis) met the table at 10 deg of tilt in the palm's plane."""
+
 OPEN_POSTURE = {
-    "rh_THJ5": -0.4,
+    "rh_THJ5": -0.7,
     "rh_THJ4": 1.15,
-    "rh_THJ2": 0.0,
-    "rh_THJ1": 0.0,
+    "rh_THJ2": -0.5,
+    "rh_THJ1": -0.26,
 }
+"""The thumb opposed but swung out (THJ5) with its distal joints extended (THJ2, THJ1),
+so that the open thumb clears a cylinder tilted or shifted towards it."""
 
 
 class MediumWrap(Mechanism):
@@ -57,7 +65,7 @@ class MediumWrap(Mechanism):
     def pregrasp(self, template: Template, params: Params) -> PreGrasp:
         assert isinstance(template, Cylinder)
         axis_in_palm = np.array([AXIS_X, PALM_SKIN_Y - params.palm_gap - template.radius, AXIS_Z])
-        return PreGrasp(palm=side_approach_palm(axis_in_palm), posture=dict(OPEN_POSTURE))
+        return PreGrasp(palm=side_approach_palm(axis_in_palm), posture=dict(OPEN_POSTURE), wrist=dict(WRIST))
 
     def build(self, spec, template, params, sites):
         assert isinstance(template, Cylinder)
