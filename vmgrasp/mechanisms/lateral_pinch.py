@@ -55,9 +55,9 @@ FACE_GAP = 0.008
 """Gap [m] between the index's radial skin and the box's -z face at the start."""
 EDGE_Y = -0.04
 """y [m] of the box's near edge in the palm frame."""
-INNER_Z = 0.045
+INNER_Z = 0.055
 """z [m] of the box's inner width edge (towards the wrist) in the palm frame."""
-PINCH_POINT = (-0.055, 0.085)
+PINCH_POINT = (-0.045, 0.085)
 """(y, z) [m] in the palm frame of the pinch point under the index's middle phalanx."""
 CORNER_INSET = 0.01
 """Corner targets sit this far [m] inside the face's edges."""
