@@ -20,6 +20,9 @@ def test_roundtrip(plan_of, tmp_path):
     assert loaded.template == plan.template
     assert loaded.params == plan.params
     assert loaded.diagnostics.final_gap == pytest.approx(plan.diagnostics.final_gap)
+    # the held wrist angles travel with the file: they place the forearm when evaluated
+    assert loaded.wrist() == pytest.approx({"rh_WRJ2": 0.17, "rh_WRJ1": 0.0}, abs=1e-9)
+    assert data["controller"]["positions"][0][data["controller"]["joint_names"].index("rh_WRJ2")] == pytest.approx(0.17)
 
 
 def test_controller_columns_hold_j0(plan_of, tmp_path):
