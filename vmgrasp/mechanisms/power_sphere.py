@@ -38,7 +38,7 @@ from vmgrasp.templates import Sphere, Template
 
 CENTRE_Z = 0.08
 """Height [m] of the centre along the fingers, in the palm frame."""
-CENTRE_X = 0.01
+CENTRE_X = 0.02
 """Offset [m] of the centre towards the thumb side, in the palm frame."""
 
 
