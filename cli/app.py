@@ -329,6 +329,7 @@ def _print_sweep_summary(result) -> None:
     from rich.console import Console
     from rich.table import Table
 
+    from vmgrasp.sweep_trials import POSE_AXES
     from vmgrasp.tolerance import pose_intervals, shared_ranges, size_intervals
 
     rows = list(csv.DictReader(result.results.open()))
@@ -339,8 +340,7 @@ def _print_sweep_summary(result) -> None:
         text = "none" if interval is None else f"{interval.lo * 100:g}-{interval.hi * 100:g} cm"
         table.add_row(grasp, f"size, template {t * 100:g} cm", text)
     for (grasp, axis), interval in shared_ranges(pose_intervals(rows)).items():
-        rotation = axis.startswith(("tilt", "yaw"))
-        scale, unit = (1.0, "deg") if rotation else (100.0, "cm")
+        scale, unit = (1.0, "deg") if dict(POSE_AXES[grasp])[axis] == "rotation" else (100.0, "cm")
         text = "none" if interval is None else f"{interval.lo * scale:+g} to {interval.hi * scale:+g} {unit}"
         table.add_row(grasp, f"pose {axis}, shared", text)
     failed = sum(1 for r in rows if r["sweep"] == "params" and r["success"] != "1")

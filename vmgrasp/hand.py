@@ -90,17 +90,18 @@ def wrist_rotation(name: str, angle: float) -> Pose:
     return Pose((0.0, 0.0, 0.0), tuple(quat_from_axis_angle(WRIST_AXES[name][1], angle)))
 
 
+def _wrist_body_in_parent(spec: mujoco.MjSpec, name: str, angle: float) -> Pose:
+    """Pose of wrist joint ``name``'s body in its parent's frame, the joint at ``angle`` [rad]."""
+    body = spec.body(WRIST_AXES[name][0])
+    return Pose(tuple(body.pos), tuple(body.quat)).compose(wrist_rotation(name, angle))
+
+
 def forearm_pose_for_palm(spec: mujoco.MjSpec, palm: Pose, wrist: dict[str, float] | None = None) -> Pose:
     """Pose of the hand's root (forearm) that puts the palm frame at ``palm`` with the
     wrist joints at ``wrist`` (joint name -> angle [rad]; zero when not named)."""
     wrist = wrist or {}
-    wrist_body = spec.body("rh_wrist")
-    palm_body = spec.body(PALM_BODY)
-    palm_in_forearm = (
-        Pose(tuple(wrist_body.pos), tuple(wrist_body.quat))
-        .compose(wrist_rotation("rh_WRJ2", wrist.get("rh_WRJ2", 0.0)))
-        .compose(Pose(tuple(palm_body.pos), tuple(palm_body.quat)))
-        .compose(wrist_rotation("rh_WRJ1", wrist.get("rh_WRJ1", 0.0)))
+    palm_in_forearm = _wrist_body_in_parent(spec, "rh_WRJ2", wrist.get("rh_WRJ2", 0.0)).compose(
+        _wrist_body_in_parent(spec, "rh_WRJ1", wrist.get("rh_WRJ1", 0.0))
     )
     return palm.compose(palm_in_forearm.inverse())
 
@@ -118,9 +119,7 @@ def place_hand(spec: mujoco.MjSpec, palm: Pose, wrist: dict[str, float] | None =
 def lock_wrist(spec: mujoco.MjSpec, wrist: dict[str, float]) -> None:
     """Delete the wrist joints from ``spec``, baking their angles [rad] into the bodies."""
     for name, (body_name, _) in WRIST_AXES.items():
-        body = spec.body(body_name)
-        rotated = Pose(tuple(body.pos), tuple(body.quat)).compose(wrist_rotation(name, wrist.get(name, 0.0)))
-        body.quat = np.asarray(rotated.quaternion)
+        spec.body(body_name).quat = np.asarray(_wrist_body_in_parent(spec, name, wrist.get(name, 0.0)).quaternion)
         spec.delete(spec.joint(name))
 
 

@@ -102,32 +102,27 @@ def parameter_names() -> tuple[str, ...]:
     return tuple(f.name for f in dataclasses.fields(Params))
 
 
-_DEFAULTS: dict[str, dict[str, float]] = {
-    # The paper's table (method.md, section 5), plus the squeeze chosen by lifting the
-    # matched objects in the physical world (4, 9, 12, 15 mm tried; see the README);
-    # everything else at the field defaults.
-    "medium_wrap": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01, squeeze=0.015),
-    # The power sphere starts 12 mm from the palm instead of 15 mm (chosen on held-out 6 and
-    # 8 cm templates: 28/28 size and pose cases held against 24/28), with the outer fingers
-    # spread 0.35 rad and the thumb's rest rotation 0.9 rad (with the centre 2 cm towards the
-    # thumb: held-out 6/6.5/7.5/8 cm templates on 1-1.5 cm smaller spheres and offsets,
-    # 27/28 held against 21/28).
-    "power_sphere": dict(
-        k_obj=5.0,
-        c_max=5.0,
-        k0=0.05,
-        alpha=1.0,
-        beta=0.1,
-        c0=0.15,
-        c1=0.2,
-        d=0.01,
-        squeeze=0.02,
-        palm_gap=0.012,
-        spread=0.35,
-        thumb_rotation=0.9,
-    ),
-    "lateral_pinch": dict(k_obj=5.0, c_max=5.0, k0=0.1, alpha=1.0, beta=1.0, c0=0.05, c1=0.1, d=0.005, squeeze=0.012),
+_PAPER_TABLE: dict[str, dict[str, float]] = {
+    # The paper's table (method.md, section 5).
+    "medium_wrap": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01),
+    "power_sphere": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01),
+    "lateral_pinch": dict(k_obj=5.0, c_max=5.0, k0=0.1, alpha=1.0, beta=1.0, c0=0.05, c1=0.1, d=0.005),
 }
+
+_CHOSEN_HERE: dict[str, dict[str, float]] = {
+    # The squeeze was chosen by lifting the matched objects in the physical world (4, 9,
+    # 12, 15 mm tried; see the README). The power sphere starts 12 mm from the palm instead
+    # of 15 mm (chosen on held-out 6 and 8 cm templates: 28/28 size and pose cases held
+    # against 24/28), with the outer fingers spread 0.35 rad and the thumb's rest rotation
+    # 0.9 rad (with the centre 2 cm towards the thumb: held-out 6/6.5/7.5/8 cm templates on
+    # 1-1.5 cm smaller spheres and offsets, 27/28 held against 21/28). Everything else is
+    # at the field defaults.
+    "medium_wrap": dict(squeeze=0.015),
+    "power_sphere": dict(squeeze=0.02, palm_gap=0.012, spread=0.35, thumb_rotation=0.9),
+    "lateral_pinch": dict(squeeze=0.012),
+}
+
+_DEFAULTS: dict[str, dict[str, float]] = {g: {**_PAPER_TABLE[g], **_CHOSEN_HERE[g]} for g in _PAPER_TABLE}
 
 
 def default_params(grasp: str) -> Params:

@@ -59,6 +59,12 @@ def _interval(i: Interval | None, kind: str) -> str:
     return f"{i.lo:+.0f} to {i.hi:+.0f} deg"
 
 
+def _verdict(value: float, floor: float, aim: float) -> str:
+    """ "met" / "missed" against the floor, with " (aim met)" when the aim is reached too."""
+    verdict = "met" if value >= floor - 1e-9 else "missed"
+    return verdict + " (aim met)" if value >= aim - 1e-9 else verdict
+
+
 def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: str, versions: str) -> Path:
     """Write report.md from the results table's rows."""
     lines = ["# vmgrasp robustness sweep", "", f"Protocol: `{protocol}`. {versions}.", ""]
@@ -94,11 +100,7 @@ def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: 
                              f"{'missed' if middle else ''} |")  # fmt: skip
                 continue
             below, above = t - interval.lo, interval.hi - t
-            verdict = ""
-            if middle:
-                verdict = "met" if min(below, above) >= floor - 1e-9 else "missed"
-                if min(below, above) >= aim - 1e-9:
-                    verdict += " (aim met)"
+            verdict = _verdict(min(below, above), floor, aim) if middle else ""
             lines.append(
                 f"| {grasp} | {t * 100:g} cm | {interval.lo * 100:g} to {interval.hi * 100:g} cm | "
                 f"{below * 100:.1f} / {above * 100:.1f} cm | {verdict} |"
@@ -130,13 +132,9 @@ def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: 
                 if g == grasp and a == axis
             )
             floor, aim = TARGETS[kind]
-            span, verdict, sides = 0.0, "missed", "no"
-            if common is not None:
-                span = common.hi - common.lo
-                verdict = "met" if span >= floor - 1e-9 else "missed"
-                if span >= aim - 1e-9:
-                    verdict += " (aim met)"
-                sides = "yes" if min(-common.lo, common.hi) >= floor - 1e-9 else "no"
+            span = 0.0 if common is None else common.hi - common.lo
+            verdict = "missed" if common is None else _verdict(span, floor, aim)
+            sides = "yes" if common is not None and min(-common.lo, common.hi) >= floor - 1e-9 else "no"
             span_text = f"{span * 100:.1f} cm" if kind == "translation" else f"{span:.0f} deg"
             lines.append(
                 f"| {grasp} | {axis} | {per} | {_interval(common, kind)} | {span_text} | {verdict} | {sides} |"
