@@ -127,3 +127,19 @@ def test_tilted_cylinder_template_keeps_the_forearm_and_thumb_clear(plan_of, til
         straight = build_world(moved.palm_pose, object_from_template(plan.template))
         overlap = start_overlap(dataclasses.replace(moved, q=np.where(np.arange(24) < 2, 0.0, moved.q)), straight)
         assert overlap is not None and overlap[0] == "rh_forearm_c in support_table"
+
+
+@pytest.mark.parametrize("thickness", [0.01, 0.02, 0.03])
+def test_box_a_centimetre_nearer_the_thumb_starts_clear(plan_of, thickness):
+    """With the open thumb 8 mm above the face, a 2 cm box 1 cm nearer the thumb than its
+    template started 0.2 mm inside the thumb; the thumb now clears the face by 10.5 mm."""
+    from vmgrasp.execution import start_overlap
+    from vmgrasp.objects import perturbation
+    from vmgrasp.sweep_runner import moved_plan
+    from vmgrasp.world import build_world
+
+    plan = plan_of("box", thickness)
+    for normal_offset, clear in ((0.01, True), (-0.01, False)):  # index side: 8 mm gap
+        moved = moved_plan(plan, perturbation(offset=(0.0, 0.0, normal_offset)))
+        overlap = start_overlap(moved, build_world(moved.palm_pose, object_from_template(plan.template)))
+        assert (overlap is None) == clear, overlap

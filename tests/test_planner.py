@@ -163,3 +163,13 @@ def test_unstable_plan_is_an_error_and_restores_mujoco_state():
         vmgrasp.plan(vmgrasp.Sphere(), overrides={"k_obj": 1e5, "timestep": 0.01, "c_max": 0.0})
     assert mujoco.get_mjcb_control() is None
     assert mujoco.get_mju_user_warning() is None
+
+
+def test_open_thumb_that_cannot_clear_a_box_is_refused(monkeypatch):
+    from vmgrasp.mechanisms import lateral_pinch
+
+    box = vmgrasp.FlatBox(thickness=0.04)
+    assert lateral_pinch.thumb_open_posture(box, None)  # 10.5 mm: the grid clears up to 11.7 mm
+    monkeypatch.setattr(lateral_pinch, "THUMB_CLEARANCE", 0.012)
+    with pytest.raises(PlanningError, match=r"clears a 4.0 cm thick box by 12 mm \(at most 11.7 mm\)"):
+        lateral_pinch.thumb_open_posture(box, None)

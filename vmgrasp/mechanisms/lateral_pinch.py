@@ -64,17 +64,22 @@ CORNER_INSET = 0.01
 MAX_SPAN = 0.06
 """Longest span [m] between the index's corner targets: on wider boxes the outer target
 stays within the curled index's reach instead of pulling it off the face."""
-THUMB_CLEARANCE = 0.008
-"""Clearance [m] of the open thumb's skin above the +z face."""
-
+THUMB_CLEARANCE = 0.0105
+"""Clearance [m] of the open thumb's skin above the +z face: a centimetre and a margin,
+so that a box a centimetre nearer the thumb than its template still starts clear. On 144
+held-out size and pose cases (boxes 1.25-3.5 cm, not the reported 1/2/3 cm) 10.5 and
+14 mm held 124, 11 and 13 mm 118 and 117; 8 mm held 127 but let such boxes start inside
+the thumb."""
 INDEX_POSTURE = {"rh_FFJ3": 1.3, "rh_FFJ2": 0.9, "rh_FFJ1": 0.9}
 CURLED_POSTURE = {f"rh_{f}J{j}": v for f in ("MF", "RF", "LF") for j, v in ((3, 1.5), (2, 1.25), (1, 1.25))}
 THUMB_GRID = {
-    "rh_THJ4": np.round(np.linspace(0.0, 1.2, 13), 3),
-    "rh_THJ5": np.round(np.linspace(-1.0, 1.0, 11), 3),
-    "rh_THJ2": (-0.4, 0.0, 0.4),
-    "rh_THJ1": (0.0, 0.5),
+    "rh_THJ4": np.round(np.arange(0.0, 1.2201, 0.1), 3),
+    "rh_THJ5": np.round(np.arange(-1.04, 0.41, 0.1), 3),
+    "rh_THJ2": (-0.5, -0.25, 0.0, 0.25, 0.5),
+    "rh_THJ1": (0.0, 0.25, 0.5),
 }
+"""Open thumb postures [rad] searched. THJ5 stops at 0.4: beyond it the thumb would come
+down on the face from the far side of the box, a different grasp."""
 
 INDEX_ATTRACTED = ("proximal", "middle", "distal")
 REPELLED = (
@@ -148,23 +153,29 @@ def _thumb_grid() -> tuple[tuple[dict[str, float], ...], np.ndarray, np.ndarray,
 def thumb_open_posture(box: FlatBox, params: Params) -> dict[str, float]:
     """The grid posture whose thumb clears the box by THUMB_CLEARANCE (its repelled points
     above the +z face's plane, its shapes outside the box) and whose distal point is
-    closest to its place on the face above the pinch point."""
+    closest to its place on the face above the pinch point.
+
+    Raises:
+        PlanningError: if no posture of the grid clears the box by THUMB_CLEARANCE.
+    """
     postures, att_pos, slab_pos, sphere_pos = _thumb_grid()
     top = INDEX_SIDE_X + FACE_GAP + box.thickness
     skins = np.array([skin_radius_of(n) for n in _THUMB_SLAB_SITES])
-    above = np.all(slab_pos[:, :, 0] - skins >= top + THUMB_CLEARANCE, axis=1)
+    above = np.min(slab_pos[:, :, 0] - skins, axis=1) - top
     centre = _box_centre_in_palm(box)
     half = np.array([box.thickness, box.length, box.width]) / 2  # box half sizes along palm x, y, z
     outside = np.linalg.norm(np.maximum(np.abs(sphere_pos - centre) - half, 0.0), axis=2)
     radii = np.array([r for _, _, r in _THUMB_SPHERES])
-    clear = above & np.all(outside - radii >= THUMB_CLEARANCE, axis=1)
+    clearance = np.minimum(above, np.min(outside - radii, axis=1))
+    if clearance.max() < THUMB_CLEARANCE:
+        raise PlanningError(
+            f"no open thumb posture clears a {box.thickness * 100:.1f} cm thick box"
+            f" by {THUMB_CLEARANCE * 1000:g} mm (at most {clearance.max() * 1000:.1f} mm)"
+        )
     target = np.array([top + skin_radius_of("rh_att_thdistal"), *PINCH_POINT])
     error = np.linalg.norm(att_pos - target, axis=1)
-    error[~clear] = np.inf
-    best = int(np.argmin(error))
-    if not np.isfinite(error[best]):
-        raise PlanningError(f"no open thumb posture clears a {box.thickness * 100:.1f} cm thick box")
-    return postures[best]
+    error[clearance < THUMB_CLEARANCE] = np.inf
+    return postures[int(np.argmin(error))]
 
 
 class LateralPinch(Mechanism):
