@@ -143,3 +143,17 @@ def test_box_a_centimetre_nearer_the_thumb_starts_clear(plan_of, thickness):
         moved = moved_plan(plan, perturbation(offset=(0.0, 0.0, normal_offset)))
         overlap = start_overlap(moved, build_world(moved.palm_pose, object_from_template(plan.template)))
         assert (overlap is None) == clear, overlap
+
+
+def test_boxes_a_centimetre_nearer_the_thumb_are_lifted(plan_of):
+    """The boxes' normal-axis tolerance reaches +1 cm on all three matched boxes."""
+    from vmgrasp.objects import perturbation
+    from vmgrasp.sweep_runner import moved_plan
+
+    cases = []
+    for thickness in (0.01, 0.02, 0.03):
+        plan = plan_of("box", thickness)
+        moved = moved_plan(plan, perturbation(offset=(0.0, 0.0, 0.01)))
+        cases.append(Case(moved, object_from_template(plan.template)))
+    outcomes = evaluate_many(cases, protocol="lift", nthread=2)
+    assert [o.status for o in outcomes] == ["success"] * 3, [o.reason for o in outcomes]

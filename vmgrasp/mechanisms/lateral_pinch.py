@@ -70,7 +70,11 @@ so that a box a centimetre nearer the thumb than its template still starts clear
 held-out size and pose cases (boxes 1.25-3.5 cm, not the reported 1/2/3 cm) 10.5 and
 14 mm held 124, 11 and 13 mm 118 and 117; 8 mm held 127 but let such boxes start inside
 the thumb."""
-INDEX_POSTURE = {"rh_FFJ3": 1.3, "rh_FFJ2": 0.9, "rh_FFJ1": 0.9}
+INDEX_POSTURE = {"rh_FFJ3": 1.5, "rh_FFJ2": 1.0, "rh_FFJ1": 1.0}
+"""Open index [rad]. Every pinch plan ends at FFJ3 = 1.57, FFJ2 = FFJ1 = 1.12 and FFJ4 at
+its +0.35 limit, whatever the start; starting nearer that (it was FFJ3 1.3, J2 = J1 0.9)
+held 131 of the 144 held-out cases against 124, with neighbours (FFJ3 1.4-1.57, J2 = J1
+0.9-1.1) at 126-130."""
 CURLED_POSTURE = {f"rh_{f}J{j}": v for f in ("MF", "RF", "LF") for j, v in ((3, 1.5), (2, 1.25), (1, 1.25))}
 THUMB_GRID = {
     "rh_THJ4": np.round(np.arange(0.0, 1.2201, 0.1), 3),
