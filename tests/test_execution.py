@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 import vmgrasp
-from vmgrasp.execution import Case, evaluate, evaluate_many
-from vmgrasp.objects import MeshShape, RealObject, object_from_template
+from vmgrasp.execution import Case, evaluate, evaluate_many, start_overlap
+from vmgrasp.objects import MeshShape, RealObject, object_from_template, perturbation
+from vmgrasp.sweep_runner import moved_plan
+from vmgrasp.world import build_world
 
 MATCHED = [("cylinder", 0.03), ("cylinder", 0.05), ("cylinder", 0.07), ("sphere", 0.05), ("sphere", 0.07),
            ("sphere", 0.09), ("box", 0.01), ("box", 0.02), ("box", 0.03)]  # fmt: skip
@@ -113,10 +115,6 @@ def test_tilted_cylinder_template_keeps_the_forearm_and_thumb_clear(plan_of, til
     """A 10 deg tilt in the palm's plane once put the forearm 18 mm into the table (wrist
     straight) or the open thumb into a 7 cm cylinder; the deviated wrist and the swung-out
     thumb now leave the open hand clear."""
-    from vmgrasp.execution import start_overlap
-    from vmgrasp.objects import perturbation
-    from vmgrasp.sweep_runner import moved_plan
-    from vmgrasp.world import build_world
 
     plan = plan_of("cylinder", 0.07)
     moved = moved_plan(plan, perturbation(rotations=(("x", tilt),)))
@@ -133,10 +131,6 @@ def test_tilted_cylinder_template_keeps_the_forearm_and_thumb_clear(plan_of, til
 def test_box_a_centimetre_nearer_the_thumb_starts_clear(plan_of, thickness):
     """With the open thumb 8 mm above the face, a 2 cm box 1 cm nearer the thumb than its
     template started 0.2 mm inside the thumb; the thumb now clears the face by 10.5 mm."""
-    from vmgrasp.execution import start_overlap
-    from vmgrasp.objects import perturbation
-    from vmgrasp.sweep_runner import moved_plan
-    from vmgrasp.world import build_world
 
     plan = plan_of("box", thickness)
     for normal_offset, clear in ((0.01, True), (-0.01, False)):  # index side: 8 mm gap
@@ -147,8 +141,6 @@ def test_box_a_centimetre_nearer_the_thumb_starts_clear(plan_of, thickness):
 
 def test_boxes_a_centimetre_nearer_the_thumb_are_lifted(plan_of):
     """The boxes' normal-axis tolerance reaches +1 cm on all three matched boxes."""
-    from vmgrasp.objects import perturbation
-    from vmgrasp.sweep_runner import moved_plan
 
     cases = []
     for thickness in (0.01, 0.02, 0.03):

@@ -59,10 +59,15 @@ def _interval(i: Interval | None, kind: str) -> str:
     return f"{i.lo:+.0f} to {i.hi:+.0f} deg"
 
 
+def _reaches(value: float, target: float) -> bool:
+    """Whether ``value`` reaches ``target`` (up to rounding of the grid's steps)."""
+    return value >= target - 1e-9
+
+
 def _verdict(value: float, floor: float, aim: float) -> str:
     """ "met" / "missed" against the floor, with " (aim met)" when the aim is reached too."""
-    verdict = "met" if value >= floor - 1e-9 else "missed"
-    return verdict + " (aim met)" if value >= aim - 1e-9 else verdict
+    verdict = "met" if _reaches(value, floor) else "missed"
+    return verdict + " (aim met)" if _reaches(value, aim) else verdict
 
 
 def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: str, versions: str) -> Path:
@@ -134,7 +139,7 @@ def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: 
             floor, aim = TARGETS[kind]
             span = 0.0 if common is None else common.hi - common.lo
             verdict = "missed" if common is None else _verdict(span, floor, aim)
-            sides = "yes" if common is not None and min(-common.lo, common.hi) >= floor - 1e-9 else "no"
+            sides = "yes" if common is not None and _reaches(min(-common.lo, common.hi), floor) else "no"
             span_text = f"{span * 100:.1f} cm" if kind == "translation" else f"{span:.0f} deg"
             lines.append(
                 f"| {grasp} | {axis} | {per} | {_interval(common, kind)} | {span_text} | {verdict} | {sides} |"
