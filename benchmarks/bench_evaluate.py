@@ -15,9 +15,9 @@ import mujoco
 import numpy as np
 
 import vmgrasp
-from vmgrasp.execution import Case, Schedule, evaluate_many, initial_state
-from vmgrasp.objects import object_from_template
-from vmgrasp.world import build_world
+from vmgrasp.execution import Case, evaluate_many, get_protocol, object_from_template
+from vmgrasp.execution.evaluate import Schedule, initial_state
+from vmgrasp.execution.world import build_world
 
 
 def main(n: int = 16) -> None:
@@ -33,7 +33,7 @@ def main(n: int = 16) -> None:
     ]
     cases = [Case(plan, o) for o in objects]
     world = build_world(plan.palm_pose, objects[0])
-    schedule = Schedule(plan, [world])
+    schedule = Schedule(plan, [world], get_protocol("lift"))
     steps = schedule.grasp_steps + schedule.lift + schedule.hold
     print(
         f"mujoco {mujoco.__version__}; plan of {plan.times[-1]:.1f} s; {steps} steps per lift evaluation; {n} objects"

@@ -15,8 +15,8 @@ import time
 import mujoco
 
 import vmgrasp
-from vmgrasp.coupled_model import build_coupled_model
-from vmgrasp.params import default_params
+from vmgrasp import grasps
+from vmgrasp.planning.coupled_model import build_coupled_model
 
 CASES = [vmgrasp.Cylinder(diameter=0.05), vmgrasp.Sphere(diameter=0.07), vmgrasp.FlatBox(thickness=0.02)]
 
@@ -30,7 +30,8 @@ def main(repeats: int = 5) -> None:
         compute = statistics.median(p.diagnostics.compute_time for p in plans)
         step_time = statistics.median(p.diagnostics.step_time for p in plans)
         steps = plans[0].diagnostics.steps
-        coupled = build_coupled_model(template, template.grasp, default_params(template.grasp))
+        entry = grasps.for_template(template.kind)
+        coupled = build_coupled_model(template, entry, entry.default_params())
         floors = []
         for _ in range(repeats):
             data = mujoco.MjData(coupled.model)

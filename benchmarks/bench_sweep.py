@@ -12,8 +12,8 @@ from __future__ import annotations
 import multiprocessing as mp
 import time
 
-from vmgrasp.sweep_runner import TrialRunner
-from vmgrasp.sweep_trials import Trial
+from vmgrasp.sweeps.runner import TrialRunner
+from vmgrasp.sweeps.trials import Trial
 
 TRIALS = [Trial("size", "medium_wrap", 0.05, o, repeat=r) for o in (0.04, 0.045, 0.05, 0.055, 0.06, 0.05, 0.045, 0.055)
           for r in range(2)]  # fmt: skip

@@ -13,8 +13,8 @@ from __future__ import annotations
 import sys
 import time
 
-from vmgrasp.sweep_runner import TrialRunner
-from vmgrasp.sweep_trials import Trial
+from vmgrasp.sweeps.runner import TrialRunner
+from vmgrasp.sweeps.trials import Trial
 
 TEMPLATES = (0.0125, 0.015, 0.0175, 0.0225, 0.025, 0.0275, 0.0325, 0.035)
 """Held-out template thicknesses [m]."""

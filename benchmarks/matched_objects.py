@@ -12,7 +12,7 @@ import time
 
 import vmgrasp
 from vmgrasp.execution import evaluate
-from vmgrasp.params import parse_overrides
+from vmgrasp.overrides import param_overrides
 
 TEMPLATES = (
     [vmgrasp.Cylinder(diameter=d) for d in (0.03, 0.05, 0.07)]
@@ -35,4 +35,4 @@ def main(protocol: str, overrides: dict[str, float]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "lift", parse_overrides(sys.argv[2:]))
+    main(sys.argv[1] if len(sys.argv) > 1 else "lift", param_overrides(sys.argv[2:]))

@@ -1,24 +1,36 @@
-"""The ``vmgrasp`` command line (Typer). Thin: it parses options and calls the library."""
+"""The ``vmgrasp`` command line (Typer). Thin: it parses options and calls the library.
+
+The per-kind commands (``plan cylinder``, ``export-mjcf box`` ...) are generated from the
+grasp registry and the template classes, so a new template kind or grasp type needs no
+new command here.
+"""
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
 import json
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
+from vmgrasp import grasps
 from vmgrasp.errors import VmgraspError
+from vmgrasp.templates import TEMPLATE_KINDS, Template
 
 app = typer.Typer(
     help="Plan robust closing motions for the Shadow Hand from coarse object templates.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,
 )
-plan_app = typer.Typer(help="Plan the closing motion for a template.", no_args_is_help=True)
-export_app = typer.Typer(help="Write the coupled planning model of a template as MJCF.", no_args_is_help=True)
+plan_app = typer.Typer(help="Plan the closing motion for a template.", no_args_is_help=True, rich_markup_mode=None)
+export_app = typer.Typer(
+    help="Write the coupled planning model of a template as MJCF.", no_args_is_help=True, rich_markup_mode=None
+)
 app.add_typer(plan_app, name="plan")
 app.add_typer(export_app, name="export-mjcf")
 
@@ -30,9 +42,23 @@ Orientation = Annotated[
 ParamOpt = Annotated[
     list[str] | None, typer.Option("--param", help="Override a planner parameter, NAME=VALUE (repeatable).")
 ]
+PregraspOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--pregrasp",
+        help="Override a pre-grasp field, NAME=VALUE, NAME.JOINT=VALUE or NAME=V1,V2 (repeatable; "
+        "'vmgrasp grasps GRASP' lists the fields).",
+    ),
+]
+PregraspFileOpt = Annotated[
+    Path | None, typer.Option("--pregrasp-file", help="TOML file of pre-grasp fields to override.")
+]
+GraspOpt = Annotated[str | None, typer.Option("--grasp", help="Grasp type (default: the template kind's).")]
 OutOpt = Annotated[Path | None, typer.Option("--out", "-o", help="Write the plan (JSON) to this file.")]
 RrdOpt = Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the plan to this file.")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")]
+EvaluateOpt = Annotated[bool, typer.Option("--evaluate", help="Also execute the plan on the matched object.")]
+ProtocolOpt = Annotated[str, typer.Option("--protocol", help="Evaluation protocol: lift or shake6.")]
 
 
 def _fail(message: str) -> None:
@@ -40,7 +66,13 @@ def _fail(message: str) -> None:
     raise typer.Exit(code=2)
 
 
-def _template(kind: str, position: str, orientation: str, **sizes: float):
+def _check_parent(*paths: Path | None) -> None:
+    for path in paths:
+        if path is not None and not path.parent.exists():
+            _fail(f"directory {path.parent} does not exist")
+
+
+def _template(kind: str, position: str, orientation: str, sizes: dict[str, float]) -> Template:
     from vmgrasp.poses import Pose, parse_orientation, parse_vector
     from vmgrasp.templates import make_template
 
@@ -48,182 +80,181 @@ def _template(kind: str, position: str, orientation: str, **sizes: float):
     return make_template(kind, pose, **sizes)
 
 
-EvaluateOpt = Annotated[bool, typer.Option("--evaluate", help="Also execute the plan on the matched object.")]
-ProtocolOpt = Annotated[str, typer.Option("--protocol", help="Evaluation protocol: lift or shake6.")]
+def _pregrasp(grasp: str | None, template: Template, items: list[str] | None, path: Path | None):
+    """The pre-grasp configuration from the defaults, a TOML file and ``--pregrasp`` items."""
+    from vmgrasp.grasps.config import assignments_from_items
+
+    entry = grasps.get(grasp) if grasp is not None else grasps.for_template(template.kind)
+    config = entry.pregrasp
+    if path is not None:
+        config = config.with_toml(path)
+    if items:
+        config = config.with_assignments(assignments_from_items(items))
+    return entry.name, config
 
 
-def _run_plan(
-    template,
-    params: list[str] | None,
-    out: Path | None,
-    rrd: Path | None,
-    as_json: bool,
-    evaluate: bool = False,
-    protocol: str = "lift",
+def _size_parameters(cls: type[Template]) -> list[inspect.Parameter]:
+    """One ``--NAME`` option per size of a template class, with its unit and default."""
+    out = []
+    for f in dataclasses.fields(cls):
+        if f.name not in cls.limits:
+            continue
+        lo, hi = cls.limits[f.name]
+        option = typer.Option(f"--{f.name}", help=f"{cls.kind.capitalize()} {f.name} [m], {lo:g} to {hi:g}.")
+        out.append(inspect.Parameter(f.name, inspect.Parameter.KEYWORD_ONLY, default=f.default,
+                                     annotation=Annotated[float, option]))  # fmt: skip
+    return out
+
+
+def _with_sizes(func, cls: type[Template], doc: str):
+    """A copy of ``func`` whose signature also holds ``cls``'s size options; it calls
+    ``func(kind, sizes, **other_options)``."""
+    sizes = _size_parameters(cls)
+    names = {p.name for p in sizes}
+    own = [p for p in inspect.signature(func, eval_str=True).parameters.values() if p.name not in ("kind", "sizes")]
+
+    def command(**kwargs: Any) -> None:
+        func(cls.kind, {n: kwargs.pop(n) for n in list(kwargs) if n in names}, **kwargs)
+
+    command.__signature__ = inspect.Signature(sizes + own)  # type: ignore[attr-defined]
+    command.__doc__ = doc
+    command.__name__ = f"{func.__name__}_{cls.kind}"
+    return command
+
+
+def _plan(
+    kind: str,
+    sizes: dict[str, float],
+    *,
+    grasp: GraspOpt = None,
+    position: Position = "0,0,0",
+    orientation: Orientation = "1,0,0,0",
+    param: ParamOpt = None,
+    pregrasp: PregraspOpt = None,
+    pregrasp_file: PregraspFileOpt = None,
+    out: OutOpt = None,
+    rrd: RrdOpt = None,
+    json_: JsonOpt = False,
+    evaluate: EvaluateOpt = False,
+    protocol: ProtocolOpt = "lift",
 ) -> None:
-    from vmgrasp.params import parse_overrides
-    from vmgrasp.planner import plan
-    from vmgrasp.summary import plan_summary, render_summary
+    from vmgrasp.overrides import param_overrides
 
-    for path in (out, rrd):
-        if path is not None and not path.parent.exists():
-            _fail(f"directory {path.parent} does not exist")
-    overrides = parse_overrides(params or [])
+    _check_parent(out, rrd)
+    template = _template(kind, position, orientation, sizes)
+    overrides = param_overrides(param or [])
+    grasp_name, config = _pregrasp(grasp, template, pregrasp, pregrasp_file)
     if evaluate:
         _check_protocol(protocol)
-    result = plan(template, overrides=overrides, rrd=rrd)
+    _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol)
+
+
+def _run_plan(template, grasp_name, params, overrides, config, out, rrd, as_json, evaluate=False,
+              protocol="lift") -> None:  # fmt: skip
+    from vmgrasp.cli.summary import plan_summary, render_outcome, render_summary
+    from vmgrasp.planning import plan_run
+
+    run = plan_run(template, grasp=grasp_name, params=params, overrides=overrides, pregrasp=config)
+    result = run.plan
+    if rrd is not None:
+        from vmgrasp.viz import record_plan  # Rerun is loaded only when recording
+
+        record_plan(run, rrd)
     if out is not None:
         result.save(out)
     summary = plan_summary(result)
     evaluation = _evaluate(result, {}, (0.0, 0.0, 0.0), (), protocol, 400.0, 1.0) if evaluate else None
     if as_json:
         typer.echo(json.dumps(summary if evaluation is None else {**summary, "evaluation": evaluation}, indent=1))
-    else:
-        typer.echo(render_summary(summary))
-        if out is not None:
-            typer.echo(f"plan written to {out}")
-        if rrd is not None:
-            typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
-        if evaluation is not None:
-            from vmgrasp.summary import render_outcome
-
-            typer.echo(render_outcome(evaluation))
+        return
+    typer.echo(render_summary(summary))
+    if out is not None:
+        typer.echo(f"plan written to {out}")
+    if rrd is not None:
+        typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
+    if evaluation is not None:
+        typer.echo(render_outcome(evaluation))
 
 
 def _check_protocol(protocol: str) -> None:
-    from vmgrasp.errors import UnknownNameError
-    from vmgrasp.execution import PROTOCOLS
+    from vmgrasp.execution import get_protocol
 
-    if protocol not in PROTOCOLS:
-        raise UnknownNameError("protocol", protocol, PROTOCOLS)
+    get_protocol(protocol)
 
 
 def _evaluate(plan_obj, sizes, offset, rotations, protocol, density, friction, rrd=None) -> dict:
-    from vmgrasp.execution import evaluate
-    from vmgrasp.objects import object_from_template
-    from vmgrasp.summary import outcome_summary
+    from vmgrasp.cli.summary import outcome_summary
+    from vmgrasp.execution import evaluate, evaluate_traced, object_from_template
 
     obj = object_from_template(
         plan_obj.template, sizes=sizes, offset=offset, rotations=rotations, density=density, friction=friction
     )
-    outcome = evaluate(plan_obj, obj, protocol=protocol, rrd=rrd)
+    if rrd is None:
+        outcome = evaluate(plan_obj, obj, protocol=protocol)
+    else:
+        from vmgrasp.viz import record_execution  # Rerun is loaded only when recording
+
+        trace = evaluate_traced(plan_obj, obj, protocol=protocol)
+        record_execution(trace, rrd)
+        outcome = trace.outcome
     return outcome_summary(outcome, obj.shape.to_dict())
 
 
-@plan_app.command("cylinder")
-def plan_cylinder(
-    diameter: Annotated[float, typer.Option(help="Cylinder diameter [m].")] = 0.05,
-    height: Annotated[float, typer.Option(help="Cylinder height [m].")] = 0.15,
+def _export(
+    kind: str,
+    sizes: dict[str, float],
+    *,
+    out: Annotated[Path, typer.Option("--out", "-o", "--output", help="MJCF file to write.")],
+    grasp: GraspOpt = None,
     position: Position = "0,0,0",
     orientation: Orientation = "1,0,0,0",
     param: ParamOpt = None,
-    out: OutOpt = None,
-    rrd: RrdOpt = None,
-    json_: JsonOpt = False,
-    evaluate: EvaluateOpt = False,
-    protocol: ProtocolOpt = "lift",
+    pregrasp: PregraspOpt = None,
+    pregrasp_file: PregraspFileOpt = None,
 ) -> None:
-    """Medium wrap of a cylinder (axis along the template's z)."""
-    template = _template("cylinder", position, orientation, diameter=diameter, height=height)
-    _run_plan(template, param, out, rrd, json_, evaluate, protocol)
+    from vmgrasp.overrides import param_overrides
+    from vmgrasp.planning import export_mjcf
+
+    _check_parent(out)
+    template = _template(kind, position, orientation, sizes)
+    overrides = param_overrides(param or [])
+    grasp_name, config = _pregrasp(grasp, template, pregrasp, pregrasp_file)
+    export_mjcf(template, out, grasp=grasp_name, overrides=overrides, pregrasp=config)
+    typer.echo(f"coupled model written to {out} (open with: python -m mujoco.viewer --mjcf {out})")
 
 
-@plan_app.command("sphere")
-def plan_sphere(
-    diameter: Annotated[float, typer.Option(help="Sphere diameter [m].")] = 0.07,
-    position: Position = "0,0,0",
-    orientation: Orientation = "1,0,0,0",
-    param: ParamOpt = None,
-    out: OutOpt = None,
-    rrd: RrdOpt = None,
-    json_: JsonOpt = False,
-    evaluate: EvaluateOpt = False,
-    protocol: ProtocolOpt = "lift",
-) -> None:
-    """Power sphere grasp of a sphere."""
-    _run_plan(_template("sphere", position, orientation, diameter=diameter), param, out, rrd, json_, evaluate, protocol)
+def _register_kind_commands() -> None:
+    """``plan KIND`` and ``export-mjcf KIND`` for every template kind a grasp type plans for."""
+    kinds = list(dict.fromkeys(e.template.kind for e in grasps.entries()))
+    for kind in kinds:
+        cls = TEMPLATE_KINDS[kind]
+        titles = ", ".join(e.title for e in grasps.entries() if e.template is cls)
+        default = grasps.for_template(kind).name
+        plan_app.command(kind)(_with_sizes(_plan, cls, f"Plan the closing motion for a {kind} ({titles}; "
+                                                        f"default {default})."))  # fmt: skip
+        export_app.command(kind)(_with_sizes(_export, cls, f"Export the coupled model of a {kind} ({titles})."))
 
 
-@plan_app.command("box")
-def plan_box(
-    thickness: Annotated[float, typer.Option(help="Box thickness [m] (local z).")] = 0.02,
-    width: Annotated[float, typer.Option(help="Box width [m] (local x).")] = 0.06,
-    length: Annotated[float, typer.Option(help="Box length [m] (local y).")] = 0.10,
-    position: Position = "0,0,0",
-    orientation: Orientation = "1,0,0,0",
-    param: ParamOpt = None,
-    out: OutOpt = None,
-    rrd: RrdOpt = None,
-    json_: JsonOpt = False,
-    evaluate: EvaluateOpt = False,
-    protocol: ProtocolOpt = "lift",
-) -> None:
-    """Lateral pinch of a flat box."""
-    sizes = dict(thickness=thickness, width=width, length=length)
-    _run_plan(_template("box", position, orientation, **sizes), param, out, rrd, json_, evaluate, protocol)
+_register_kind_commands()
 
 
-def _export(template, params: list[str] | None, output: Path) -> None:
-    from vmgrasp.export import export_mjcf
-    from vmgrasp.params import parse_overrides
-
-    if not output.parent.exists():
-        _fail(f"directory {output.parent} does not exist")
-    export_mjcf(template, output, overrides=parse_overrides(params or []))
-    typer.echo(f"coupled model written to {output} (open with: python -m mujoco.viewer --mjcf {output})")
-
-
-OutputOpt = Annotated[Path, typer.Option("--output", "-o", help="MJCF file to write.")]
-
-
-@export_app.command("cylinder")
-def export_cylinder(
-    output: OutputOpt,
-    diameter: Annotated[float, typer.Option(help="Cylinder diameter [m].")] = 0.05,
-    height: Annotated[float, typer.Option(help="Cylinder height [m].")] = 0.15,
-    position: Position = "0,0,0",
-    orientation: Orientation = "1,0,0,0",
-    param: ParamOpt = None,
-) -> None:
-    """Export the medium-wrap coupled model of a cylinder."""
-    _export(_template("cylinder", position, orientation, diameter=diameter, height=height), param, output)
+def _object_size_parameters() -> list[inspect.Parameter]:
+    """``--NAME`` object size options for every size any template kind has."""
+    seen: dict[str, list[str]] = {}
+    for cls in TEMPLATE_KINDS.values():
+        for name in cls.limits:
+            seen.setdefault(name, []).append(cls.kind)
+    return [
+        inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None, annotation=Annotated[
+            float | None, typer.Option(f"--{name}", help=f"Object {name} [m] ({', '.join(kinds)}; default: the "
+                                                          "template's).")])
+        for name, kinds in seen.items()
+    ]  # fmt: skip
 
 
-@export_app.command("sphere")
-def export_sphere(
-    output: OutputOpt,
-    diameter: Annotated[float, typer.Option(help="Sphere diameter [m].")] = 0.07,
-    position: Position = "0,0,0",
-    orientation: Orientation = "1,0,0,0",
-    param: ParamOpt = None,
-) -> None:
-    """Export the power-sphere coupled model of a sphere."""
-    _export(_template("sphere", position, orientation, diameter=diameter), param, output)
-
-
-@export_app.command("box")
-def export_box(
-    output: OutputOpt,
-    thickness: Annotated[float, typer.Option(help="Box thickness [m].")] = 0.02,
-    width: Annotated[float, typer.Option(help="Box width [m].")] = 0.06,
-    length: Annotated[float, typer.Option(help="Box length [m].")] = 0.10,
-    position: Position = "0,0,0",
-    orientation: Orientation = "1,0,0,0",
-    param: ParamOpt = None,
-) -> None:
-    """Export the lateral-pinch coupled model of a flat box."""
-    sizes = dict(thickness=thickness, width=width, length=length)
-    _export(_template("box", position, orientation, **sizes), param, output)
-
-
-@app.command("evaluate")
-def evaluate_command(
+def _evaluate_command(
     plan_file: Annotated[Path, typer.Argument(help="A plan file written by 'vmgrasp plan --out'.")],
-    diameter: Annotated[float | None, typer.Option(help="Object diameter [m] (cylinder, sphere).")] = None,
-    height: Annotated[float | None, typer.Option(help="Object height [m] (cylinder).")] = None,
-    thickness: Annotated[float | None, typer.Option(help="Object thickness [m] (box).")] = None,
-    width: Annotated[float | None, typer.Option(help="Object width [m] (box).")] = None,
-    length: Annotated[float | None, typer.Option(help="Object length [m] (box).")] = None,
+    *,
     offset: Annotated[str, typer.Option(help="Object offset dx,dy,dz [m] in the template frame.")] = "0,0,0",
     rotate: Annotated[
         list[str] | None, typer.Option(help="Object rotation AXIS:DEG about the template's axes (repeatable).")
@@ -233,36 +264,80 @@ def evaluate_command(
     friction: Annotated[float, typer.Option(help="Object friction coefficient.")] = 1.0,
     rrd: Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the execution.")] = None,
     json_: JsonOpt = False,
+    **sizes: float | None,
 ) -> None:
     """Execute a plan open-loop on the simulated physical hand and judge the grasp.
 
     The object defaults to the template exactly; sizes and pose errors change it. The exit
     code is 0 whatever the outcome (a failed grasp is a result).
     """
-    from vmgrasp.objects import parse_rotations
-    from vmgrasp.plan import Plan
+    from vmgrasp.cli.summary import render_outcome
+    from vmgrasp.execution.objects import parse_rotations
+    from vmgrasp.plan_file import Plan
     from vmgrasp.poses import parse_vector
-    from vmgrasp.summary import render_outcome
 
     _check_protocol(protocol)
-    if rrd is not None and not rrd.parent.exists():
-        _fail(f"directory {rrd.parent} does not exist")
+    _check_parent(rrd)
     loaded = Plan.load(plan_file)
-    given = dict(diameter=diameter, height=height, thickness=thickness, width=width, length=length)
-    sizes = {k: v for k, v in given.items() if v is not None}
-    result = _evaluate(
-        loaded,
-        sizes,
-        parse_vector(offset, 3, "--offset"),
-        parse_rotations(rotate or []),
-        protocol,
-        density,
-        friction,
-        rrd,
-    )
+    given = {k: v for k, v in sizes.items() if v is not None}
+    result = _evaluate(loaded, given, parse_vector(offset, 3, "--offset"), parse_rotations(rotate or []), protocol,
+                       density, friction, rrd)  # fmt: skip
     typer.echo(json.dumps(result, indent=1) if json_ else render_outcome(result))
     if rrd is not None and not json_:
         typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
+
+
+def _register_evaluate() -> None:
+    """``evaluate`` with one object size option per template size name."""
+    own = [p for p in inspect.signature(_evaluate_command, eval_str=True).parameters.values()
+           if p.kind is not inspect.Parameter.VAR_KEYWORD]  # fmt: skip
+
+    def evaluate_command(**kwargs: Any) -> None:
+        _evaluate_command(**kwargs)
+
+    evaluate_command.__signature__ = inspect.Signature([own[0], *_object_size_parameters(), *own[1:]])  # type: ignore[attr-defined]
+    evaluate_command.__doc__ = _evaluate_command.__doc__
+    app.command("evaluate")(evaluate_command)
+
+
+_register_evaluate()
+
+
+@app.command("replan")
+def replan_command(
+    plan_file: Annotated[Path, typer.Argument(help="A plan file written by 'vmgrasp plan --out'.")],
+    out: OutOpt = None,
+    rrd: RrdOpt = None,
+    json_: JsonOpt = False,
+) -> None:
+    """Plan again from a plan file alone: its template, grasp type, parameters and pre-grasp."""
+    from vmgrasp.plan_file import Plan
+
+    _check_parent(out, rrd)
+    loaded = Plan.load(plan_file)
+    entry = grasps.get(loaded.grasp)
+    config = None if loaded.pregrasp is None else type(entry.pregrasp).from_dict(loaded.pregrasp)
+    if config is None and not json_:
+        typer.echo("note: the file records no pre-grasp (written before it was recorded); using the defaults")
+    _run_plan(loaded.template, entry.name, loaded.params, None, config, out, rrd, json_)
+
+
+@app.command("grasps")
+def grasps_command(
+    name: Annotated[str | None, typer.Argument(help="A grasp type: list its pre-grasp fields.")] = None,
+) -> None:
+    """List the grasp types, or one grasp type's pre-grasp fields with units and defaults."""
+    if name is None:
+        for entry in grasps.entries():
+            typer.echo(f"{entry.name}: {entry.title}, template {entry.template.kind}")
+        return
+    entry = grasps.get(name)
+    typer.echo(f"{entry.name}: {entry.title}; pre-grasp fields ({type(entry.pregrasp).__name__}):")
+    for f in entry.pregrasp.describe():
+        typer.echo(f"  {f['name']} [{f['unit']}] = {f['default']}\n      {f['doc']}")
+    typer.echo("parameter defaults (--param NAME=VALUE): the paper's table, and the project's choices:")
+    for key, value in entry.project_params.items():
+        typer.echo(f"  {key} = {value:g}: {entry.project_sources.get(key, '')}")
 
 
 @app.command("sweep")
@@ -290,7 +365,6 @@ def sweep_command(
         TimeRemainingColumn,
     )
 
-    from vmgrasp.params import GRASP_TYPES
     from vmgrasp.sweeps import sweep
 
     if workers < 1:
@@ -313,8 +387,8 @@ def sweep_command(
             progress.update(task, completed=done, total=total, rate=rate)
 
         try:
-            result = sweep(which, out, grasps=tuple(grasp or GRASP_TYPES), protocol=protocol, workers=workers,
-                           quick=quick, seed=seed, on_progress=update)  # fmt: skip
+            result = sweep(which, out, grasp_names=tuple(grasp) if grasp else None, protocol=protocol,
+                           workers=workers, quick=quick, seed=seed, on_progress=update)  # fmt: skip
         except KeyboardInterrupt:
             console.print(
                 f"interrupted: finished trials are in {out / 'results.csv'}; rerun the same command to resume"
@@ -329,8 +403,8 @@ def _print_sweep_summary(result) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    from vmgrasp.sweep_trials import POSE_AXES
-    from vmgrasp.tolerance import pose_intervals, shared_ranges, size_intervals
+    from vmgrasp import grasps
+    from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals
 
     rows = list(csv.DictReader(result.results.open()))
     table = Table(title="tolerance")
@@ -340,7 +414,8 @@ def _print_sweep_summary(result) -> None:
         text = "none" if interval is None else f"{interval.lo * 100:g}-{interval.hi * 100:g} cm"
         table.add_row(grasp, f"size, template {t * 100:g} cm", text)
     for (grasp, axis), interval in shared_ranges(pose_intervals(rows)).items():
-        scale, unit = (1.0, "deg") if dict(POSE_AXES[grasp])[axis] == "rotation" else (100.0, "cm")
+        kind = grasps.get(grasp).sweep.axis(axis).kind
+        scale, unit = (1.0, "deg") if kind == "rotation" else (100.0, "cm")
         text = "none" if interval is None else f"{interval.lo * scale:+g} to {interval.hi * scale:+g} {unit}"
         table.add_row(grasp, f"pose {axis}, shared", text)
     failed = sum(1 for r in rows if r["sweep"] == "params" and r["success"] != "1")

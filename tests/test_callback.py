@@ -3,20 +3,21 @@ import numpy as np
 import pytest
 
 import vmgrasp
-from vmgrasp import native_callback, numpy_callback
-from vmgrasp.callback import virtual_forces_installed
-from vmgrasp.coupled_model import build_coupled_model
-from vmgrasp.diagnostics import repulsion_energy
+from vmgrasp import grasps
 from vmgrasp.errors import PlanningError
-from vmgrasp.params import default_params
-from vmgrasp.planner import simulate
+from vmgrasp.planning import native_callback, numpy_callback
+from vmgrasp.planning.callback import virtual_forces_installed
+from vmgrasp.planning.coupled_model import build_coupled_model
+from vmgrasp.planning.measure import repulsion_energy
+from vmgrasp.planning.planner import simulate
 
 
 @pytest.fixture(scope="module", params=[("cylinder", 0.05), ("sphere", 0.07)])
 def coupled(request):
     kind, size = request.param
     template = vmgrasp.make_template(kind, diameter=size)
-    return build_coupled_model(template, template.grasp, default_params(template.grasp))
+    entry = grasps.for_template(template.kind)
+    return build_coupled_model(template, entry, entry.default_params())
 
 
 _CLOSED = {}

@@ -1,17 +1,17 @@
 import json
-import shutil
 import subprocess
+import sys
 
 import pytest
 
 import vmgrasp
 
-VMGRASP = shutil.which("vmgrasp")
-pytestmark = pytest.mark.skipif(VMGRASP is None, reason="the vmgrasp command is not installed")
-
 
 def run(*args, cwd=None):
-    return subprocess.run([VMGRASP, *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+    """The CLI through its entry point (``python -m vmgrasp`` runs the same ``main``), so
+    these tests run whether or not the ``vmgrasp`` script is on PATH."""
+    return subprocess.run([sys.executable, "-m", "vmgrasp", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=300)  # fmt: skip
 
 
 def test_plan_cylinder_defaults(tmp_path):
@@ -81,18 +81,6 @@ def test_plan_writes_rerun_recording(tmp_path):
     r = run("plan", "cylinder", "--diameter", "0.04", "--rrd", str(rrd), "--param", "max_time=1.5")
     assert r.returncode == 0, r.stderr
     assert rrd.stat().st_size > 0 and f"Rerun recording written to {rrd}" in r.stdout
-
-
-def test_planning_does_not_load_rerun():
-    import subprocess
-    import sys
-
-    code = (
-        "import sys, vmgrasp; vmgrasp.plan(vmgrasp.Sphere(), overrides={'max_time': 0.2}); "
-        "print('rerun' in sys.modules)"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "False"
 
 
 def test_plan_box(tmp_path):

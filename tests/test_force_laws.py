@@ -2,9 +2,9 @@ import math
 
 import pytest
 
-from vmgrasp import force_laws
-from vmgrasp.mechanisms.common import stiffness_for
-from vmgrasp.params import default_params, stiffness_ij
+from vmgrasp.grasps import default_params
+from vmgrasp.planning import force_laws
+from vmgrasp.planning.mechanisms.common import stiffness_for, stiffness_ij
 
 
 def test_relu_spring():

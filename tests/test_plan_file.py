@@ -5,7 +5,7 @@ import pytest
 
 import vmgrasp
 from vmgrasp.errors import PlanFileError
-from vmgrasp.plan import FORMAT, Plan
+from vmgrasp.plan_file import FORMAT, Plan
 
 
 def test_roundtrip(plan_of, tmp_path):
@@ -50,7 +50,8 @@ def _corrupt(plan, tmp_path, edit):
     [
         (lambda d: d.update(format="vmgrasp.plan/0"), "format must be 'vmgrasp.plan/1'"),
         (lambda d: d.pop("times"), "missing field 'times'"),
-        (lambda d: d.update(grasp="fist"), "unknown grasp type 'fist'"),
+        (lambda d: d.update(grasp=5), "grasp must be a grasp type's name, got 5"),
+        (lambda d: d.update(pregrasp=[1, 2]), "pregrasp must be an object"),
         (lambda d: d["positions"].pop(), r"positions must have shape"),
         (lambda d: d["positions"][3].__setitem__(5, "x"), "must be numbers"),
         (lambda d: d["times"].__setitem__(2, 0.0), "increase strictly"),

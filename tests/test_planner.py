@@ -3,8 +3,9 @@ import numpy as np
 import pytest
 
 import vmgrasp
-from vmgrasp.coupled_model import build_coupled_model
+from vmgrasp import grasps
 from vmgrasp.errors import PlanningError, TemplateError, UnknownNameError
+from vmgrasp.planning.coupled_model import build_coupled_model
 
 SIZES = [
     ("cylinder", 0.03),
@@ -126,7 +127,7 @@ def test_lateral_pinch_presses_the_box_between_index_and_thumb(plan_of):
     # the index (on the -z face) and the thumb (on the +z face) both end on the box
     assert gaps["rh_att_ffdistal"] < 0 and gaps["rh_att_thdistal"] < 0
     # ... on opposite sides: signed offset along the box normal, from the final posture
-    coupled = build_coupled_model(plan.template, plan.grasp, plan.params)
+    coupled = build_coupled_model(plan.template, grasps.get(plan.grasp), plan.params)
     data = mujoco.MjData(coupled.model)
     ok = coupled.hand_qpos >= 0
     data.qpos[coupled.hand_qpos[ok]] = plan.q[-1, ok]
@@ -145,7 +146,7 @@ def test_thick_box_outside_the_hands_reach():
 
 
 def test_calm_runs_count_consecutive_calm_samples():
-    from vmgrasp.planner import _calm_runs
+    from vmgrasp.planning.planner import _calm_runs
 
     moving = np.array([0, 0, 1, 0, 0, 0, 1, 0], dtype=bool)
     np.testing.assert_array_equal(_calm_runs(moving, 3), [4, 5, 0, 1, 2, 3, 0, 1])
@@ -167,11 +168,13 @@ def test_unstable_plan_is_an_error_and_restores_mujoco_state():
     assert mujoco.get_mju_user_warning() is None
 
 
-def test_open_thumb_that_cannot_clear_a_box_is_refused(monkeypatch):
-    from vmgrasp.mechanisms import lateral_pinch
+def test_open_thumb_that_cannot_clear_a_box_is_refused():
+    from vmgrasp.planning.mechanisms import lateral_pinch
 
     box = vmgrasp.FlatBox(thickness=0.04)
-    assert lateral_pinch.thumb_open_posture(box, None)  # 10.5 mm: the grid clears up to 11.7 mm
-    monkeypatch.setattr(lateral_pinch, "THUMB_CLEARANCE", 0.012)
+    config = grasps.get("lateral_pinch").pregrasp
+    assert lateral_pinch.thumb_open_posture(box, config)  # 10.5 mm: the grid clears up to 11.7 mm
     with pytest.raises(PlanningError, match=r"clears a 4.0 cm thick box by 12 mm \(at most 11.7 mm\)"):
-        lateral_pinch.thumb_open_posture(box, None)
+        lateral_pinch.thumb_open_posture(box, config.replace(thumb_clearance=0.012))
+    with pytest.raises(PlanningError, match=r"clears a 4.0 cm thick box by 12 mm"):
+        vmgrasp.plan(box, pregrasp={"thumb_clearance": 0.012})

@@ -2,6 +2,9 @@ import numpy as np
 import pytest
 
 import vmgrasp
+from vmgrasp.execution import evaluate_traced
+from vmgrasp.planning import plan_run
+from vmgrasp.viz import record_execution, record_plan
 
 chunk = pytest.importorskip("rerun.chunk")
 
@@ -9,7 +12,9 @@ chunk = pytest.importorskip("rerun.chunk")
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
     path = tmp_path_factory.mktemp("rrd") / "plan.rrd"
-    plan = vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"max_time": 2.0}, rrd=path)
+    run = plan_run(vmgrasp.Sphere(diameter=0.07), overrides={"max_time": 2.0})
+    record_plan(run, path)
+    plan = run.plan
     chunks = list(chunk.RrdReader(str(path)).store().stream())
     return plan, path, chunks
 
@@ -63,10 +68,10 @@ def test_element_lines_per_sample_and_colours(recorded):
 
 
 def test_execution_recording(plan_of, tmp_path):
-    from vmgrasp.execution import evaluate
-
     path = tmp_path / "run.rrd"
-    outcome = evaluate(plan_of("cylinder", 0.05), rrd=path)
+    trace = evaluate_traced(plan_of("cylinder", 0.05))
+    record_execution(trace, path)
+    outcome = trace.outcome
     assert outcome.success
     chunks = list(chunk.RrdReader(str(path)).store().stream())
     entities = _entities(chunks)

@@ -2,9 +2,9 @@ import csv
 
 import pytest
 
-from vmgrasp import sweep_runner
-from vmgrasp.sweep_runner import SweepError
-from vmgrasp.sweeps import sweep
+from vmgrasp.sweeps import SweepError, sweep
+from vmgrasp.sweeps import runner as sweep_runner
+from vmgrasp.sweeps import table as sweep_table
 
 
 @pytest.fixture(scope="module")
@@ -54,22 +54,22 @@ class _Interrupting(sweep_runner.TrialRunner):
 
 def test_resumed_sweep_equals_uninterrupted(tmp_path, monkeypatch):
     monkeypatch.setattr(sweep_runner, "BATCH", 1)
-    whole = sweep("size", tmp_path / "whole", grasps=("medium_wrap",), quick=True, workers=1)
-    monkeypatch.setattr("vmgrasp.sweeps.TrialRunner", _Interrupting)
+    whole = sweep("size", tmp_path / "whole", grasp_names=("medium_wrap",), quick=True, workers=1)
+    monkeypatch.setattr("vmgrasp.sweeps.run.TrialRunner", _Interrupting)
     with pytest.raises(KeyboardInterrupt):
-        sweep("size", tmp_path / "cut", grasps=("medium_wrap",), quick=True, workers=1)
+        sweep("size", tmp_path / "cut", grasp_names=("medium_wrap",), quick=True, workers=1)
     partial = _rows(tmp_path / "cut" / "results.csv")
     assert len(partial) == 1  # the first batch landed before the interruption
     with (tmp_path / "cut" / "results.csv").open("a") as fh:
         fh.write("size/medium_wrap/torn,size,medium_")  # a line torn by a crash
-    resumed = sweep("size", tmp_path / "cut", grasps=("medium_wrap",), quick=True, workers=1)
+    resumed = sweep("size", tmp_path / "cut", grasp_names=("medium_wrap",), quick=True, workers=1)
     assert resumed.results.read_text() == whole.results.read_text()
 
 
 def test_other_protocol_is_refused(tmp_path):
     out = tmp_path / "s"
     out.mkdir()
-    (out / "results.csv").write_text(",".join(sweep_runner.COLUMNS) + "\n" + ",".join(
-        "lift" if c == "protocol" else "0" if c == "seed" else "x" for c in sweep_runner.COLUMNS) + "\n")  # fmt: skip
+    (out / "results.csv").write_text(",".join(sweep_table.COLUMNS) + "\n" + ",".join(
+        "lift" if c == "protocol" else "0" if c == "seed" else "x" for c in sweep_table.COLUMNS) + "\n")  # fmt: skip
     with pytest.raises(SweepError, match="protocol lift"):
-        sweep("size", out, grasps=("medium_wrap",), quick=True, protocol="shake6")
+        sweep("size", out, grasp_names=("medium_wrap",), quick=True, protocol="shake6")

@@ -1,6 +1,6 @@
 import pytest
 
-from vmgrasp.tolerance import (
+from vmgrasp.sweeps.tolerance import (
     Interval,
     contiguous_interval,
     params_failures,
@@ -75,7 +75,7 @@ def test_params_failures_lists_the_parameter():
 
 
 def test_report_judges_the_shared_span_and_shows_each_side(tmp_path):
-    from vmgrasp.sweep_report import write_report
+    from vmgrasp.sweeps.report import write_report
 
     rows = []
     # x: every object succeeds -0.5 .. +1.0 cm (span 1.5 cm: the floor, not the aim; not 1.5 cm each side)

@@ -3,56 +3,65 @@
 The virtual hand is coupled to a virtual mechanism built from a coarse template
 (cylinder, sphere, flat box); simulating the coupled system in MuJoCo gives the joint
 trajectory q(t) that the real hand tracks without feedback.
+
+The public names below are loaded lazily (PEP 562), so that importing one subpackage
+(``vmgrasp.execution``, the judge) loads nothing of another (``vmgrasp.planning``).
+
+Subpackages:
+    vmgrasp.grasps      the registry: one entry per grasp type, pre-grasp configurations
+    vmgrasp.planning    coupled model, mechanisms, force laws, callbacks, the planner
+    vmgrasp.execution   physical hand, world, objects, protocols, evaluation
+    vmgrasp.sweeps      robustness sweeps: trials, resumable runner, tolerances, report
+    vmgrasp.viz         Rerun recordings of plans and executions
 """
 
 from __future__ import annotations
 
+import importlib
+from typing import Any
+
 __version__ = "0.1.0"
 
-from vmgrasp.errors import (
-    ParameterError,
-    PlanFileError,
-    PlanningError,
-    TemplateError,
-    UnknownNameError,
-    VmgraspError,
-)
-from vmgrasp.execution import Case, evaluate, evaluate_many
-from vmgrasp.objects import MeshShape, RealObject, object_from_template
-from vmgrasp.outcome import Outcome
-from vmgrasp.params import GRASP_TYPES, Params, default_params
-from vmgrasp.plan import Plan
-from vmgrasp.planner import plan
-from vmgrasp.poses import Pose
-from vmgrasp.templates import Cylinder, FlatBox, Sphere, Template, make_template
+_EXPORTS = {
+    "VmgraspError": "vmgrasp.errors",
+    "TemplateError": "vmgrasp.errors",
+    "ParameterError": "vmgrasp.errors",
+    "PlanFileError": "vmgrasp.errors",
+    "PlanningError": "vmgrasp.errors",
+    "UnknownNameError": "vmgrasp.errors",
+    "Pose": "vmgrasp.poses",
+    "Template": "vmgrasp.templates",
+    "Cylinder": "vmgrasp.templates",
+    "Sphere": "vmgrasp.templates",
+    "FlatBox": "vmgrasp.templates",
+    "make_template": "vmgrasp.templates",
+    "Params": "vmgrasp.params",
+    "Plan": "vmgrasp.plan_file",
+    "load_plan": "vmgrasp.plan_file",
+    "Outcome": "vmgrasp.outcome",
+    "GRASP_TYPES": "vmgrasp.grasps",
+    "default_params": "vmgrasp.grasps",
+    "plan": "vmgrasp.planning",
+    "replan": "vmgrasp.planning",
+    "Case": "vmgrasp.execution",
+    "evaluate": "vmgrasp.execution",
+    "evaluate_many": "vmgrasp.execution",
+    "MeshShape": "vmgrasp.execution",
+    "RealObject": "vmgrasp.execution",
+    "object_from_template": "vmgrasp.execution",
+}
 
-load_plan = Plan.load
+__all__ = sorted([*_EXPORTS, "__version__"])
 
-__all__ = [
-    "GRASP_TYPES",
-    "Case",
-    "Cylinder",
-    "FlatBox",
-    "MeshShape",
-    "Outcome",
-    "ParameterError",
-    "Params",
-    "Plan",
-    "PlanFileError",
-    "PlanningError",
-    "Pose",
-    "RealObject",
-    "Sphere",
-    "Template",
-    "TemplateError",
-    "UnknownNameError",
-    "VmgraspError",
-    "__version__",
-    "default_params",
-    "evaluate",
-    "evaluate_many",
-    "load_plan",
-    "make_template",
-    "object_from_template",
-    "plan",
-]
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'vmgrasp' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_EXPORTS])

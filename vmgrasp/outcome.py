@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 STATUSES = ("success", "failure", "invalid", "unstable")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Outcome:
     """One evaluation (lengths in [m], forces in [N], angles in [deg]).
 
@@ -33,15 +33,19 @@ class Outcome:
 
     protocol: str
     status: str
-    reason: str
-    height_gained: float
-    drift: float
-    rotation: float
-    shakes_passed: int | None
-    contacts: dict[str, int]
-    normal_force: dict[str, float]
-    deepest_penetration: float
-    plan_j1_over_j2: float
+    reason: str = ""
+    height_gained: float = 0.0
+    drift: float = 0.0
+    rotation: float = 0.0
+    shakes_passed: int | None = None
+    contacts: dict[str, int] = field(default_factory=dict)
+    normal_force: dict[str, float] = field(default_factory=dict)
+    deepest_penetration: float = 0.0
+    plan_j1_over_j2: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"unknown outcome status {self.status!r}; known: {', '.join(STATUSES)}")
 
     @property
     def success(self) -> bool:

@@ -1,7 +1,9 @@
-"""Planner parameters: the paper's table per grasp type, plus the grasp-specific elements.
+"""Planner parameters (plain data): the virtual elements' stiffness and damping, the
+grasp-specific elements and the simulation settings.
 
 Stiffness and damping do not depend on the template size; the size only sets the
-geometry. Units are SI: N/m, N*s/m, m, rad, kg.
+geometry. Units are SI: N/m, N*s/m, m, rad, kg. The defaults of each grasp type (the
+paper's table plus the project's choices) are in its registry entry, vmgrasp.grasps.
 """
 
 from __future__ import annotations
@@ -12,9 +14,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from vmgrasp.errors import ParameterError, UnknownNameError
-
-GRASP_TYPES = ("medium_wrap", "power_sphere", "lateral_pinch")
-"""The grasp types, paired with the cylinder, the sphere and the flat box."""
 
 
 def _p(default: float, unit: str, doc: str, *, lo: float = 0.0, hi: float = math.inf) -> Any:
@@ -100,83 +99,3 @@ class Params:
 def parameter_names() -> tuple[str, ...]:
     """The names of all parameters, in declaration order."""
     return tuple(f.name for f in dataclasses.fields(Params))
-
-
-_PAPER_TABLE: dict[str, dict[str, float]] = {
-    # The paper's table (method.md, section 5).
-    "medium_wrap": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01),
-    "power_sphere": dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01),
-    "lateral_pinch": dict(k_obj=5.0, c_max=5.0, k0=0.1, alpha=1.0, beta=1.0, c0=0.05, c1=0.1, d=0.005),
-}
-
-_CHOSEN_HERE: dict[str, dict[str, float]] = {
-    # The squeeze was chosen by lifting the matched objects in the physical world (4, 9,
-    # 12, 15 mm tried; see the README). The power sphere starts 12 mm from the palm instead
-    # of 15 mm (chosen on held-out 6 and 8 cm templates: 28/28 size and pose cases held
-    # against 24/28), with the outer fingers spread 0.35 rad and the thumb's rest rotation
-    # 0.9 rad (with the centre 2 cm towards the thumb: held-out 6/6.5/7.5/8 cm templates on
-    # 1-1.5 cm smaller spheres and offsets, 27/28 held against 21/28). Everything else is
-    # at the field defaults.
-    "medium_wrap": dict(squeeze=0.015),
-    "power_sphere": dict(squeeze=0.02, palm_gap=0.012, spread=0.35, thumb_rotation=0.9),
-    "lateral_pinch": dict(squeeze=0.012),
-}
-
-_DEFAULTS: dict[str, dict[str, float]] = {g: {**_PAPER_TABLE[g], **_CHOSEN_HERE[g]} for g in _PAPER_TABLE}
-
-
-def default_params(grasp: str) -> Params:
-    """The default parameters of a grasp type.
-
-    Raises:
-        UnknownNameError: for an unknown grasp type.
-    """
-    if grasp not in _DEFAULTS:
-        raise UnknownNameError("grasp type", grasp, GRASP_TYPES)
-    return Params(**_DEFAULTS[grasp])
-
-
-def parse_overrides(items: list[str]) -> dict[str, float]:
-    """Parse ``NAME=VALUE`` strings from the command line.
-
-    Raises:
-        ParameterError: for a malformed item or a value that is not a number.
-        UnknownNameError: for an unknown name.
-    """
-    names = parameter_names()
-    out: dict[str, float] = {}
-    for item in items:
-        name, sep, text = item.partition("=")
-        name = name.strip()
-        if not sep or not name:
-            raise ParameterError(f"--param expects NAME=VALUE, got {item!r}")
-        if name not in names:
-            raise UnknownNameError("parameter", name, names)
-        try:
-            out[name] = float(text)
-        except ValueError:
-            raise ParameterError(f"parameter {name}: {text!r} is not a number") from None
-    return out
-
-
-def stiffness_ij(params: Params, finger: int, phalanx: int, n_fingers: int = 5, n_phalanges: int = 3) -> float:
-    """The contractive spring stiffness k_ij [N/m] of the geometric scaling law.
-
-    k_ij = k0 * alpha**((i-1)/(Nf-1)) * beta**((j-1)/(Np-1)).
-
-    Args:
-        params: supplies k0, alpha and beta.
-        finger: i, from 1 (little finger) to Nf (thumb): alpha > 1 advances the thumb
-            and the index.
-        phalanx: j, from 1 (distal) to Np (proximal): beta < 1 makes the distal
-            phalanges the strongest.
-        n_fingers: Nf.
-        n_phalanges: Np.
-    """
-    if not (1 <= finger <= n_fingers and 1 <= phalanx <= n_phalanges):
-        raise ParameterError(f"finger {finger} / phalanx {phalanx} out of range")
-    return (
-        params.k0
-        * params.alpha ** ((finger - 1) / (n_fingers - 1))
-        * params.beta ** ((phalanx - 1) / (n_phalanges - 1))
-    )

@@ -13,6 +13,8 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
+import numpy as np
+
 from vmgrasp.errors import TemplateError, UnknownNameError
 from vmgrasp.poses import Pose
 
@@ -38,8 +40,6 @@ class Template:
     """Base of the three templates: a pose and a kind name."""
 
     kind: ClassVar[str] = ""
-    grasp: ClassVar[str] = ""
-    """The grasp type paired with this template (Feix et al. taxonomy)."""
     limits: ClassVar[dict[str, tuple[float, float]]] = {}
     """Accepted range [m] of each size, set by what the hand can grasp."""
 
@@ -55,6 +55,15 @@ class Template:
     def sizes(self) -> dict[str, float]:
         """The template's sizes [m] by name."""
         return {name: getattr(self, name) for name in self.limits}
+
+    def geom(self) -> tuple[str, list[float]]:
+        """The MuJoCo geom of this shape: type name ("cylinder", "sphere", "box") and size
+        (MuJoCo's convention: radii and half lengths [m])."""
+        raise NotImplementedError
+
+    def lowest_z(self) -> float:
+        """World z [m] of the shape's lowest point at its pose."""
+        raise NotImplementedError
 
     def with_pose(self, pose: Pose) -> Template:
         """The same template at another pose."""
@@ -101,7 +110,6 @@ class Cylinder(Template):
     """
 
     kind: ClassVar[str] = "cylinder"
-    grasp: ClassVar[str] = "medium_wrap"
     limits: ClassVar[dict[str, tuple[float, float]]] = {
         "diameter": (0.015, 0.085),
         "height": (0.04, 0.60),
@@ -115,6 +123,14 @@ class Cylinder(Template):
         """Half the diameter [m]."""
         return self.diameter / 2
 
+    def geom(self) -> tuple[str, list[float]]:
+        return "cylinder", [self.radius, self.height / 2, 0.0]
+
+    def lowest_z(self) -> float:
+        axis = self.pose.rotation[:, 2]
+        ends = [self.pose.position[2] + s * axis[2] * self.height / 2 for s in (-1, 1)]
+        return float(min(ends) - self.radius * math.sqrt(max(0.0, 1 - axis[2] ** 2)))
+
 
 @dataclass(frozen=True, kw_only=True)
 class Sphere(Template):
@@ -125,7 +141,6 @@ class Sphere(Template):
     """
 
     kind: ClassVar[str] = "sphere"
-    grasp: ClassVar[str] = "power_sphere"
     limits: ClassVar[dict[str, tuple[float, float]]] = {"diameter": (0.03, 0.12)}
 
     diameter: float = 0.07
@@ -134,6 +149,12 @@ class Sphere(Template):
     def radius(self) -> float:
         """Half the diameter [m]."""
         return self.diameter / 2
+
+    def geom(self) -> tuple[str, list[float]]:
+        return "sphere", [self.radius, 0.0, 0.0]
+
+    def lowest_z(self) -> float:
+        return float(self.pose.position[2] - self.radius)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -147,7 +168,6 @@ class FlatBox(Template):
     """
 
     kind: ClassVar[str] = "box"
-    grasp: ClassVar[str] = "lateral_pinch"
     limits: ClassVar[dict[str, tuple[float, float]]] = {
         "thickness": (0.003, 0.04),
         "width": (0.02, 0.20),
@@ -157,6 +177,13 @@ class FlatBox(Template):
     thickness: float = 0.02
     width: float = 0.06
     length: float = 0.10
+
+    def geom(self) -> tuple[str, list[float]]:
+        return "box", [self.width / 2, self.length / 2, self.thickness / 2]
+
+    def lowest_z(self) -> float:
+        half = np.array([self.width, self.length, self.thickness]) / 2
+        return float(self.pose.position[2] - np.abs(self.pose.rotation[2]) @ half)
 
 
 TEMPLATE_KINDS: dict[str, type[Template]] = {c.kind: c for c in (Cylinder, Sphere, FlatBox)}

@@ -1,0 +1,56 @@
+"""Medium wrap of a cylinder: pre-grasp configuration and registry entry."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vmgrasp.grasps.config import PregraspConfig, number, posture
+from vmgrasp.grasps.entry import GraspType, PoseAxis, SweepConfig
+from vmgrasp.templates import Cylinder
+
+
+@dataclass(frozen=True)
+class MediumWrapPregrasp(PregraspConfig):
+    """Where the open hand starts around a cylinder template (palm frame: fingers +z,
+    palmar side -y, thumb +x). The axis also lies ``Params.palm_gap`` beyond the palm's skin."""
+
+    axis_height: float = number(0.085, "m", "height of the cylinder axis along the fingers (palm z)", lo=0.0, hi=0.2)
+    axis_x: float = number(0.0, "m", "cylinder centre along the palm's x axis (thumb side +)", lo=-0.05, hi=0.05)
+    wrist: dict[str, float] = posture(
+        {"rh_WRJ2": 0.17},
+        "wrist angles held during the grasp; WRJ2 at its radial limit raises the forearm away from the table "
+        "(chosen with open_posture on held-out 4 and 6 cm cylinders, docs/pregrasp.md)",
+    )
+    open_posture: dict[str, float] = posture(
+        {"rh_THJ5": -0.7, "rh_THJ4": 1.15, "rh_THJ2": -0.5, "rh_THJ1": -0.26},
+        "open hand: fingers straight, thumb opposed but swung out with its distal joints extended, so that it "
+        "clears a cylinder tilted or shifted towards it",
+    )
+
+
+ENTRY = GraspType(
+    name="medium_wrap",
+    title="medium wrap (cylinder)",
+    template=Cylinder,
+    mechanism="vmgrasp.planning.mechanisms.medium_wrap:MediumWrap",
+    pregrasp=MediumWrapPregrasp(),
+    paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01),
+    project_params=dict(squeeze=0.015),
+    project_sources={
+        "squeeze": "4, 9, 12 and 15 mm tried by lifting the matched objects in the physical world; "
+        "with 4 mm the hand only cages the 5 cm cylinder",
+    },
+    sweep=SweepConfig(
+        shaping_size="diameter",
+        size_label="diameter",
+        template_sizes=(0.03, 0.05, 0.07),
+        object_sizes=tuple(float(v) for v in np.round(np.arange(0.02, 0.0801, 0.005), 4)),
+        pose_axes=(
+            PoseAxis("x", "translation", "along the approach (negative: towards the palm)"),
+            PoseAxis("y", "translation", "tangential, along the fingers"),
+            PoseAxis("tilt_x", "rotation", "about the approach axis: the cylinder's axis tilts in the palm's plane"),
+        ),
+    ),
+)

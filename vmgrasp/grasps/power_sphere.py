@@ -1,0 +1,57 @@
+"""Power sphere grasp of a sphere: pre-grasp configuration and registry entry."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vmgrasp.grasps.config import PregraspConfig, number, posture
+from vmgrasp.grasps.entry import GraspType, PoseAxis, SweepConfig
+from vmgrasp.templates import Sphere
+
+
+@dataclass(frozen=True)
+class PowerSpherePregrasp(PregraspConfig):
+    """Where the open hand starts around a sphere template (palm frame: fingers +z,
+    palmar side -y, thumb +x). The centre also lies ``Params.palm_gap`` beyond the palm's
+    skin; the outer fingers start spread at ``Params.spread``."""
+
+    centre_height: float = number(0.08, "m", "height of the centre along the fingers (palm z)", lo=0.0, hi=0.2)
+    centre_x: float = number(
+        0.02, "m", "centre towards the thumb side (palm x); 1 -> 2 cm chosen on held-out 6-8 cm templates",
+        lo=-0.05, hi=0.05,
+    )  # fmt: skip
+    open_posture: dict[str, float] = posture(
+        {"rh_THJ4": 1.15, "rh_THJ5": -0.4},
+        "open thumb: opposed (THJ4) and rotated back (THJ5); the abduction joints start at their spring rests",
+    )
+
+
+ENTRY = GraspType(
+    name="power_sphere",
+    title="power sphere (sphere)",
+    template=Sphere,
+    mechanism="vmgrasp.planning.mechanisms.power_sphere:PowerSphere",
+    pregrasp=PowerSpherePregrasp(),
+    paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01),
+    project_params=dict(squeeze=0.02, palm_gap=0.012, spread=0.35, thumb_rotation=0.9),
+    project_sources={
+        "squeeze": "held-out 6 and 8 cm spheres, smaller and displaced: 16/22 held at 20 mm, 10 at 15 mm, "
+        "14 at 25-30 mm",
+        "palm_gap": "held-out 6 and 8 cm templates: 28/28 size and pose cases held against 24/28 at 15 mm",
+        "spread": "with centre_x and thumb_rotation, held-out 6/6.5/7.5/8 cm templates: 27/28 held against 21/28",
+        "thumb_rotation": "with centre_x and spread (same held-out search)",
+    },
+    sweep=SweepConfig(
+        shaping_size="diameter",
+        size_label="diameter",
+        template_sizes=(0.05, 0.07, 0.09),
+        object_sizes=tuple(float(v) for v in np.round(np.arange(0.04, 0.1001, 0.005), 4)),
+        pose_axes=(
+            PoseAxis("x", "translation", "along the approach (negative: towards the palm)"),
+            PoseAxis("y", "translation", "along the fingers"),
+            PoseAxis("z", "translation", "towards the thumb"),
+        ),
+    ),
+)

@@ -1,0 +1,1 @@
+"""One virtual mechanism per grasp type; the grasp registry (vmgrasp.grasps) names each."""

@@ -1,0 +1,89 @@
+"""``vmgrasp sweep``: run a sweep into a folder (resumable), then write plots and report."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+
+from vmgrasp import __version__, grasps
+from vmgrasp.errors import UnknownNameError
+from vmgrasp.execution import get_protocol
+from vmgrasp.sweeps.plots import pose_chart, size_chart
+from vmgrasp.sweeps.report import write_report
+from vmgrasp.sweeps.runner import TrialRunner, run_sweep
+from vmgrasp.sweeps.table import ResultsTable
+from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals, size_points
+from vmgrasp.sweeps.trials import SWEEPS, check_grasps, params_trials, pose_series, size_trials
+
+
+@dataclass(frozen=True)
+class SweepOutputs:
+    """Files a sweep leaves in its folder."""
+
+    results: Path
+    size_chart: Path | None
+    pose_chart: Path | None
+    report: Path
+
+
+def sweep(
+    which: str,
+    out: str | Path,
+    *,
+    grasp_names: tuple[str, ...] | None = None,
+    protocol: str = "lift",
+    workers: int = 2,
+    quick: bool = False,
+    seed: int = 0,
+    on_progress: Callable[[int, int], None] | None = None,
+) -> SweepOutputs:
+    """Run (or resume) a sweep and write results.csv, the charts and report.md into ``out``.
+
+    Args:
+        which: "size", "pose", "params" or "all".
+        out: output folder (created).
+        grasp_names: grasp types to include (default: every registered one).
+        protocol: "lift" or "shake6".
+        workers: rollout threads.
+        quick: the reduced grid (well under a minute).
+        seed: seed of the size sweep's placement jitter.
+        on_progress: called with (trials done, estimated total) after each batch.
+
+    Raises:
+        UnknownNameError: unknown sweep, grasp type or protocol.
+        SweepError: the folder holds a table of another protocol or seed.
+    """
+    if which not in (*SWEEPS, "all"):
+        raise UnknownNameError("sweep", which, (*SWEEPS, "all"))
+    get_protocol(protocol)
+    names = check_grasps(tuple(grasp_names) if grasp_names is not None else grasps.names())
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    kinds = SWEEPS if which == "all" else (which,)
+    fixed = []
+    if "size" in kinds:
+        fixed += size_trials(names, quick)
+    if "params" in kinds:
+        fixed += params_trials(names, quick)
+    pose_grasps = names if "pose" in kinds else ()
+    table = ResultsTable.open(folder, protocol, seed)
+    runner = TrialRunner(protocol, seed, workers)
+    run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
+    order = [t.trial_id for t in fixed] + [t.trial_id for zero, steps in pose_series(pose_grasps, quick)
+                                           for t in (zero, *steps)]  # fmt: skip
+    table.rewrite_sorted(order)
+    rows = list(table.rows.values())
+    if on_progress is not None:
+        on_progress(len(rows), len(rows))
+    size_png = pose_png = None
+    if any(r["sweep"] == "size" for r in rows):
+        size_png = size_chart(size_points(rows), size_intervals(rows), folder / "size_tolerance.png")
+    if any(r["sweep"] == "pose" for r in rows):
+        intervals = pose_intervals(rows)
+        pose_png = pose_chart(intervals, shared_ranges(intervals), folder / "pose_tolerance.png")
+    versions = f"vmgrasp {__version__}, MuJoCo {mujoco.__version__}, seed {seed}" + (", quick grid" if quick else "")
+    report = write_report(rows, folder / "report.md", protocol=protocol, versions=versions)
+    return SweepOutputs(table.path, size_png, pose_png, report)

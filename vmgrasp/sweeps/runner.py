@@ -1,0 +1,150 @@
+"""Running sweeps: plan once per template and parameter set, evaluate in batches, append
+every finished trial to the results table, resume by skipping what is done."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Sequence
+
+import mujoco
+
+from vmgrasp import __version__, grasps
+from vmgrasp.execution import Case, evaluate_many, object_from_template, perturbation
+from vmgrasp.outcome import Outcome
+from vmgrasp.plan_file import Plan
+from vmgrasp.planning import plan as make_plan
+from vmgrasp.poses import Pose
+from vmgrasp.sweeps.table import ResultsTable
+from vmgrasp.sweeps.trials import Trial, pose_series
+
+BATCH = 8
+"""Cases per evaluate_many call (one rollout batch per shared plan)."""
+
+
+def moved_plan(plan: Plan, delta: Pose) -> Plan:
+    """The plan made for a template displaced so that the true object (at the plan's
+    template pose) lies at ``delta`` in the displaced template's frame. The joint
+    trajectory is unchanged (planning is invariant to the template's pose); only the
+    template and palm poses move."""
+    template_pose = plan.template.pose.compose(delta.inverse())
+    palm_in_template = plan.template.pose.inverse().compose(plan.palm_pose)
+    return dataclasses.replace(
+        plan, template=plan.template.with_pose(template_pose), palm_pose=template_pose.compose(palm_in_template)
+    )
+
+
+class TrialRunner:
+    """Plans (cached) and evaluates trials in batches."""
+
+    def __init__(self, protocol: str, seed: int, workers: int) -> None:
+        self.protocol = protocol
+        self.seed = seed
+        self.workers = workers
+        self._plans: dict[tuple, Plan] = {}
+
+    def plan_for(self, trial: Trial) -> Plan:
+        """The (cached) plan of a trial's template and parameters."""
+        key = (trial.grasp, trial.template_size, tuple(sorted(trial.overrides().items())))
+        if key not in self._plans:
+            entry = grasps.get(trial.grasp)
+            self._plans[key] = make_plan(entry.template_for(trial.template_size), grasp=entry.name,
+                                         overrides=trial.overrides())  # fmt: skip
+        return self._plans[key]
+
+    def case_for(self, trial: Trial) -> Case:
+        """The plan (moved for a pose trial) and the object of a trial."""
+        plan = self.plan_for(trial)
+        nominal = plan.template
+        if trial.sweep == "pose":
+            kind = trial.axis_kind
+            axis = grasps.get(trial.grasp).sweep.axis(trial.axis).template_axis
+            delta = (
+                perturbation(offset=[trial.value if a == axis else 0.0 for a in "xyz"])
+                if kind == "translation"
+                else perturbation(rotations=[(axis, trial.value)])
+            )
+            return Case(moved_plan(plan, delta), object_from_template(nominal))
+        offset, rotations = trial.jitter(self.seed)
+        sizes = {grasps.get(trial.grasp).sweep.shaping_size: trial.object_size}
+        return Case(plan, object_from_template(nominal, sizes=sizes, offset=offset, rotations=rotations))
+
+    def run(self, trials: Sequence[Trial]) -> list[tuple[Trial, Outcome]]:
+        """Evaluate trials (grouped by plan so each group shares rollouts)."""
+        cases = [self.case_for(t) for t in trials]
+        outcomes = evaluate_many(cases, protocol=self.protocol, nthread=self.workers)
+        return list(zip(trials, outcomes, strict=True))
+
+    def row(self, trial: Trial, outcome: Outcome) -> dict[str, object]:
+        """A table row: the trial's inputs, the protocol and seed, every outcome value."""
+        plan = self.plan_for(trial)
+        d = outcome.to_dict()
+        return {
+            **trial.to_row(),
+            "protocol": self.protocol,
+            "seed": self.seed,
+            "status": outcome.status,
+            "success": int(outcome.success),
+            "reason": outcome.reason,
+            "height_gained": round(outcome.height_gained, 6),
+            "drift": round(outcome.drift, 6),
+            "rotation": round(outcome.rotation, 4),
+            "shakes_passed": "" if outcome.shakes_passed is None else outcome.shakes_passed,
+            "contacts": sum(outcome.contacts.values()),
+            "normal_force": round(sum(outcome.normal_force.values()), 4),
+            "deepest_penetration": round(outcome.deepest_penetration, 6),
+            "plan_j1_over_j2": round(d["plan_j1_over_j2"], 6),
+            "plan_closure_time": round(plan.diagnostics.closure_time, 3),
+            "plan_settled": int(plan.diagnostics.settled),
+            "vmgrasp_version": __version__,
+            "mujoco_version": mujoco.__version__,
+        }
+
+
+def next_trials(
+    all_trials: Sequence[Trial], pose_grasps: tuple[str, ...], quick: bool, done: dict[str, dict]
+) -> list[Trial]:
+    """Trials still to run: every unfinished size/params trial, and for each pose series
+    the next magnitude while all smaller ones (and zero) succeeded."""
+    pending = [t for t in all_trials if t.trial_id not in done]
+    seen = {t.trial_id for t in pending}
+    for zero, steps in pose_series(pose_grasps, quick):
+        for trial in (zero, *steps):
+            row = done.get(trial.trial_id)
+            if row is None:
+                if trial.trial_id not in seen:
+                    pending.append(trial)
+                    seen.add(trial.trial_id)
+                break
+            if row["success"] != "1":
+                break
+    return pending
+
+
+def run_sweep(
+    table: ResultsTable,
+    runner: TrialRunner,
+    fixed_trials: Sequence[Trial],
+    pose_grasps: tuple[str, ...],
+    quick: bool,
+    on_progress: Callable[[int, int], None] | None = None,
+) -> None:
+    """Run until no trial is pending, appending each batch as it finishes.
+
+    ``on_progress(done, total_estimate)`` is called after each batch.
+    """
+    pose_bound = sum(1 + len(steps) for _, steps in pose_series(pose_grasps, quick))
+    while True:
+        pending = next_trials(fixed_trials, pose_grasps, quick, table.rows)
+        if not pending:
+            break
+        # batches of trials that share a plan (the runner plans each group once)
+        pending.sort(key=lambda t: (t.grasp, t.template_size, t.param, t.factor, t.trial_id))
+        for start in range(0, len(pending), BATCH * max(1, runner.workers)):
+            batch = pending[start : start + BATCH * max(1, runner.workers)]
+            results = runner.run(batch)
+            table.append([runner.row(t, o) for t, o in results])
+            if on_progress is not None:
+                total = len(fixed_trials) + min(pose_bound, len(table.rows) + len(pending))
+                on_progress(len(table.rows), max(total, len(table.rows)))
+            if any(t.sweep == "pose" for t in batch):
+                break  # the next pose magnitudes depend on these outcomes

@@ -1,0 +1,82 @@
+"""results.csv of a sweep: one row per finished trial, appended as trials finish,
+resumed by reading what is there."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from vmgrasp.atomic import write_text_atomic
+from vmgrasp.errors import VmgraspError
+
+COLUMNS = (
+    "trial_id", "sweep", "grasp", "template_size", "object_size", "axis", "value", "repeat", "param", "factor",
+    "protocol", "seed", "status", "success", "reason", "height_gained", "drift", "rotation", "shakes_passed",
+    "contacts", "normal_force", "deepest_penetration", "plan_j1_over_j2", "plan_closure_time", "plan_settled",
+    "vmgrasp_version", "mujoco_version",
+)  # fmt: skip
+"""Columns of results.csv: every input of a trial and every measured outcome value."""
+
+class SweepError(VmgraspError):
+    """A results table cannot be resumed (other columns, protocol or seed)."""
+
+
+@dataclass
+class ResultsTable:
+    """results.csv in a sweep's output folder: rows keyed by trial id."""
+
+    path: Path
+    rows: dict[str, dict[str, str]]
+
+    @staticmethod
+    def open(folder: Path, protocol: str, seed: int) -> ResultsTable:
+        """Read the finished trials of an earlier run (a torn last line is dropped).
+
+        Raises:
+            SweepError: if the table belongs to another protocol or seed, or has other columns.
+        """
+        path = folder / "results.csv"
+        rows: dict[str, dict[str, str]] = {}
+        if path.exists():
+            with path.open(newline="") as fh:
+                reader = csv.DictReader(fh)
+                if reader.fieldnames is not None and tuple(reader.fieldnames) != COLUMNS:
+                    raise SweepError(f"{path} has other columns than this version writes; use another --out")
+                for row in reader:
+                    if None in row.values() or not row.get("mujoco_version"):
+                        continue  # torn line of an interrupted write
+                    if row["protocol"] != protocol or row["seed"] != str(seed):
+                        raise SweepError(
+                            f"{path} holds a sweep with protocol {row['protocol']} and seed {row['seed']}; "
+                            f"use another --out for protocol {protocol}, seed {seed}"
+                        )
+                    rows[row["trial_id"]] = row
+        return ResultsTable(path, rows)
+
+    def append(self, new_rows: list[dict[str, object]]) -> None:
+        """Append finished trials and flush them to disk."""
+        fresh = not self.path.exists() or self.path.stat().st_size == 0
+        with self.path.open("a", newline="") as fh:
+            writer = csv.DictWriter(fh, fieldnames=COLUMNS)
+            if fresh:
+                writer.writeheader()
+            for row in new_rows:
+                writer.writerow(row)
+                self.rows[str(row["trial_id"])] = {k: str(v) for k, v in row.items()}
+            fh.flush()
+            os.fsync(fh.fileno())
+
+    def rewrite_sorted(self, order: Sequence[str]) -> None:
+        """Rewrite the table atomically in a fixed trial order (the same for a resumed run)."""
+        rank = {tid: i for i, tid in enumerate(order)}
+        rows = sorted(self.rows.values(), key=lambda r: (rank.get(r["trial_id"], math.inf), r["trial_id"]))
+        buffer = io.StringIO()
+        writer = csv.DictWriter(buffer, fieldnames=COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+        write_text_atomic(self.path, buffer.getvalue())

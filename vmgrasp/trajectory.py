@@ -1,0 +1,28 @@
+"""Trajectory: the raw result of a planning simulation (plain data)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """The states of the coupled model, sampled at the plan's sample rate.
+
+    Attributes:
+        times: sample times [s], shape (T,).
+        qpos: full coupled-model positions, shape (T, nq).
+        qvel: full coupled-model velocities, shape (T, nv).
+        settled: whether the settling criterion was met before the time limit.
+        steps: simulation steps taken.
+        wall_time: wall-clock time [s] of the stepping alone.
+    """
+
+    times: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+    settled: bool
+    steps: int
+    wall_time: float
