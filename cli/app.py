@@ -80,17 +80,21 @@ def _template(kind: str, position: str, orientation: str, sizes: dict[str, float
     return make_template(kind, pose, **sizes)
 
 
-def _pregrasp(grasp: str | None, template: Template, items: list[str] | None, path: Path | None):
-    """The pre-grasp configuration from the defaults, a TOML file and ``--pregrasp`` items."""
+def _planning_inputs(kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file):
+    """Template, grasp type name, parameter overrides and pre-grasp configuration from the
+    options (the defaults, then a TOML file, then ``--pregrasp`` items)."""
     from vmgrasp.grasps.config import assignments_from_items
+    from vmgrasp.overrides import param_overrides
 
+    template = _template(kind, position, orientation, sizes)
+    overrides = param_overrides(param or [])
     entry = grasps.get(grasp) if grasp is not None else grasps.for_template(template.kind)
     config = entry.pregrasp
-    if path is not None:
-        config = config.with_toml(path)
-    if items:
-        config = config.with_assignments(assignments_from_items(items))
-    return entry.name, config
+    if pregrasp_file is not None:
+        config = config.with_toml(pregrasp_file)
+    if pregrasp:
+        config = config.with_assignments(assignments_from_items(pregrasp))
+    return template, entry.name, overrides, config
 
 
 def _size_parameters(cls: type[Template]) -> list[inspect.Parameter]:
@@ -138,12 +142,10 @@ def _plan(
     evaluate: EvaluateOpt = False,
     protocol: ProtocolOpt = "lift",
 ) -> None:
-    from vmgrasp.overrides import param_overrides
-
     _check_parent(out, rrd)
-    template = _template(kind, position, orientation, sizes)
-    overrides = param_overrides(param or [])
-    grasp_name, config = _pregrasp(grasp, template, pregrasp, pregrasp_file)
+    template, grasp_name, overrides, config = _planning_inputs(
+        kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file
+    )
     if evaluate:
         _check_protocol(protocol)
     _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol)
@@ -212,13 +214,12 @@ def _export(
     pregrasp: PregraspOpt = None,
     pregrasp_file: PregraspFileOpt = None,
 ) -> None:
-    from vmgrasp.overrides import param_overrides
     from vmgrasp.planning import export_mjcf
 
     _check_parent(out)
-    template = _template(kind, position, orientation, sizes)
-    overrides = param_overrides(param or [])
-    grasp_name, config = _pregrasp(grasp, template, pregrasp, pregrasp_file)
+    template, grasp_name, overrides, config = _planning_inputs(
+        kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file
+    )
     export_mjcf(template, out, grasp=grasp_name, overrides=overrides, pregrasp=config)
     typer.echo(f"coupled model written to {out} (open with: python -m mujoco.viewer --mjcf {out})")
 
@@ -325,8 +326,16 @@ def replan_command(
 @app.command("grasps")
 def grasps_command(
     name: Annotated[str | None, typer.Argument(help="A grasp type: list its pre-grasp fields.")] = None,
+    markdown: Annotated[
+        bool, typer.Option("--markdown", help="Print the registry's tables (as in docs/pregrasp.md).")
+    ] = False,
 ) -> None:
     """List the grasp types, or one grasp type's pre-grasp fields with units and defaults."""
+    if markdown:
+        from vmgrasp.grasps.tables import registry_markdown
+
+        typer.echo(registry_markdown())
+        return
     if name is None:
         for entry in grasps.entries():
             typer.echo(f"{entry.name}: {entry.title}, template {entry.template.kind}")

@@ -162,3 +162,19 @@ def test_sweep_bad_input(tmp_path, args, message):
     r = run(*args, cwd=tmp_path)
     assert r.returncode == 2 and message in r.stderr
     assert not (tmp_path / "x" / "results.csv").exists()
+
+
+def test_readme_python_example_runs_as_written(tmp_path):
+    """The README's Python block, run from the checkout (as a user who cloned it would)."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "README.md").read_text()
+    code = text.split("```python\n")[1].split("```")[0]
+    script = tmp_path / "example.py"
+    script.write_text(f"import os\nos.chdir({str(tmp_path)!r})\n" + code)
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, cwd=root, timeout=600,
+                       env={"PYTHONPATH": str(root), "PATH": "/usr/bin:/bin"})  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split()[0] == "success"  # a 4.5 cm cylinder 5 mm off is held by the 5 cm plan
+    assert (tmp_path / "plan.json").is_file()

@@ -149,3 +149,14 @@ def test_replanning_an_unknown_grasp_type_is_refused(plan_of, tmp_path):
 def test_a_pregrasp_of_another_grasp_type_is_refused():
     with pytest.raises(ParameterError, match="medium_wrap needs a MediumWrapPregrasp, not a LateralPinchPregrasp"):
         vmgrasp.plan(vmgrasp.Cylinder(), pregrasp=grasps.get("lateral_pinch").pregrasp)
+
+
+def test_the_docs_tables_are_the_registry_s():
+    """docs/pregrasp.md embeds the registry's tables; regenerate with `vmgrasp grasps --markdown`."""
+    from pathlib import Path
+
+    from vmgrasp.grasps.tables import registry_markdown
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "pregrasp.md").read_text()
+    embedded = text.split("<!-- registry:begin -->\n")[1].split("<!-- registry:end -->")[0]
+    assert embedded.strip() == registry_markdown().strip()

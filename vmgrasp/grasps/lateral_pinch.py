@@ -47,7 +47,7 @@ class LateralPinchPregrasp(PregraspConfig):
             "rh_THJ1": (0.0, 0.25, 0.5),
         },
         "open thumb postures searched: the one that clears the box by thumb_clearance with its pad closest to "
-        "the pinch point; THJ5 stops at 0.4 (beyond, the thumb comes down from the box's far side)",
+        "the pinch point; THJ5 stays below 0.4 (beyond, the thumb comes down from the box's far side)",
     )
 
 

@@ -4,7 +4,8 @@ every finished trial to the results table, resume by skipping what is done."""
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import mujoco
 
@@ -34,21 +35,41 @@ def moved_plan(plan: Plan, delta: Pose) -> Plan:
 
 
 class TrialRunner:
-    """Plans (cached) and evaluates trials in batches."""
+    """Plans (cached) and evaluates trials in batches.
 
-    def __init__(self, protocol: str, seed: int, workers: int) -> None:
+    Args:
+        protocol: evaluation protocol name.
+        seed: seed of the size sweep's placement jitter.
+        workers: rollout threads.
+        overrides: parameter overrides applied to every plan (before a params trial's own).
+        pregrasp: per grasp type, pre-grasp fields to change in its default configuration
+            (a tuning candidate; see benchmarks/tune.py).
+    """
+
+    def __init__(
+        self,
+        protocol: str,
+        seed: int,
+        workers: int,
+        *,
+        overrides: Mapping[str, float] | None = None,
+        pregrasp: Mapping[str, Mapping[str, Any]] | None = None,
+    ) -> None:
         self.protocol = protocol
         self.seed = seed
         self.workers = workers
+        self.overrides = dict(overrides or {})
+        self.pregrasp = {g: dict(v) for g, v in (pregrasp or {}).items()}
         self._plans: dict[tuple, Plan] = {}
 
     def plan_for(self, trial: Trial) -> Plan:
         """The (cached) plan of a trial's template and parameters."""
-        key = (trial.grasp, trial.template_size, tuple(sorted(trial.overrides().items())))
+        overrides = {**self.overrides, **trial.overrides()}
+        key = (trial.grasp, trial.template_size, tuple(sorted(overrides.items())))
         if key not in self._plans:
             entry = grasps.get(trial.grasp)
             self._plans[key] = make_plan(entry.template_for(trial.template_size), grasp=entry.name,
-                                         overrides=trial.overrides())  # fmt: skip
+                                         overrides=overrides, pregrasp=self.pregrasp.get(entry.name))  # fmt: skip
         return self._plans[key]
 
     def case_for(self, trial: Trial) -> Case:

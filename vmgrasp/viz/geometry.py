@@ -3,8 +3,6 @@ and writing a recording atomically."""
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -12,27 +10,21 @@ import mujoco
 import numpy as np
 import rerun as rr
 
+from vmgrasp.atomic import atomic_path
+
 HAND_COLOR = (200, 200, 205)
 
 
 def write_recording(path: str | Path, recording_id: str, write: Callable[[rr.RecordingStream], None]) -> Path:
     """Write a recording to ``path`` through a temporary file in its folder, renamed into
     place; ``write(rec)`` logs everything to the stream."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         rec = rr.RecordingStream("vmgrasp", recording_id=recording_id)
-        rec.save(tmp)
+        rec.save(str(tmp))
         rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         write(rec)
         rec.flush()
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return Path(path)
 
 
 def xyzw(wxyz: np.ndarray) -> np.ndarray:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import mujoco
 import numpy as np
 
@@ -103,6 +105,52 @@ def repulsions(sites: tuple[str, ...], surface: float, params: Params) -> list[R
         skin = skin_radius_of(site)
         out.append(Repulsion(site=site, rest=rest_length(surface, skin, params), skin=skin, finger=finger_of(site)))
     return out
+
+
+@dataclass(frozen=True)
+class TerminalStart:
+    """Where one attracted point starts, and how far from the core its terminal sits.
+
+    Attributes:
+        finger: finger prefix ('ff' ... 'th').
+        phalanx: 'distal', 'middle' or 'proximal'.
+        name: element name (``vm_<finger><phalanx>``: the contractive tendon and its actuator).
+        local: the attracted site's start [m] in the template frame.
+        distance: the terminal's distance [m] from the core (``terminal_distance``).
+    """
+
+    finger: str
+    phalanx: str
+    name: str
+    local: np.ndarray
+    distance: float
+
+    @property
+    def terminal(self) -> str:
+        """Name of the terminal's body and site."""
+        return f"{self.name}_terminal"
+
+
+def terminal_starts(
+    points: tuple[tuple[str, str], ...], frame: Pose, surface: float, sites: dict[str, np.ndarray], params: Params
+) -> list[TerminalStart]:
+    """One :class:`TerminalStart` per attracted (finger, phalanx), for a template whose
+    surface lies ``surface`` [m] from its core; ``sites`` are the open hand's world positions."""
+    out = []
+    for finger, phalanx in points:
+        site = f"rh_att_{finger}{phalanx}"
+        distance = terminal_distance(surface, skin_radius_of(site), params)
+        local = frame.inverse().apply(sites[site])
+        out.append(TerminalStart(finger, phalanx, f"vm_{finger}{phalanx}", local, distance))
+    return out
+
+
+def add_free_hinge(body: mujoco.MjsBody, name: str, axis: list[float], damping: float) -> mujoco.MjsJoint:
+    """An unlimited hinge of a terminal, with viscous damping [N*m*s/rad]."""
+    hinge = body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=axis)
+    hinge.limited = mujoco.mjtLimited.mjLIMITED_FALSE
+    hinge.damping[0] = damping
+    return hinge
 
 
 def frame_quat(x_axis: np.ndarray, z_axis: np.ndarray) -> np.ndarray:

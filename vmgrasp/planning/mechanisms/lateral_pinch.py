@@ -52,7 +52,7 @@ from vmgrasp.planning.mechanisms.common import (
     attract,
     quat_from_matrix,
     repulsions,
-    terminal_distance,
+    terminal_starts,
 )
 from vmgrasp.poses import Pose
 from vmgrasp.templates import FlatBox, Template
@@ -193,16 +193,13 @@ class LateralPinch(Mechanism):
             ("ff", "distal"): (-half_w + CORNER_INSET, near_y),  # inner corner
             ("th", "distal"): (float(pinch[0]), float(pinch[1])),  # centre of the grasped region
         }
-        points = [("ff", p) for p in INDEX_ATTRACTED] + [("th", "distal")]
-        for finger, phalanx in points:
-            site = f"rh_att_{finger}{phalanx}"
-            name = f"vm_{finger}{phalanx}"
-            side = -1.0 if finger == "ff" else 1.0
-            offset = side * terminal_distance(half_t, skin_radius_of(site), params)
-            body = add_terminal(spec, f"{name}_terminal", np.array([0.0, 0.0, offset]), params.terminal_mass)
-            local = frame.inverse().apply(sites[site])
-            start = np.clip(local[:2], [-half_w, -half_l], [half_w, half_l])
-            target = targets.get((finger, phalanx))
+        points = (*(("ff", p) for p in INDEX_ATTRACTED), ("th", "distal"))
+        for t in terminal_starts(points, frame, half_t, sites, params):
+            finger, name = t.finger, t.name
+            side = -1.0 if finger == "ff" else 1.0  # the index's terminals on the -z face, the thumb's on +z
+            body = add_terminal(spec, t.terminal, np.array([0.0, 0.0, side * t.distance]), params.terminal_mass)
+            start = np.clip(t.local[:2], [-half_w, -half_l], [half_w, half_l])
+            target = targets.get((finger, t.phalanx))
             for axis, label, coord, half in ((0, "x", start[0], half_w), (1, "y", start[1], half_l)):
                 joint = body.add_joint(name=f"{name}_{label}", type=mujoco.mjtJoint.mjJNT_SLIDE)
                 joint.axis = np.eye(3)[axis]
@@ -217,6 +214,6 @@ class LateralPinch(Mechanism):
                 normal.stiffness[0] = params.k_normal_index
                 normal.damping[0] = params.c_terminal
                 parts.terminal_qpos[normal.name] = 0.0
-            attract(spec, parts, params, finger, phalanx, f"{name}_terminal")
+            attract(spec, parts, params, finger, t.phalanx, t.terminal)
         add_template_geom(spec, mujoco.mjtGeom.mjGEOM_BOX, [half_w, half_l, half_t])
         return parts

@@ -23,18 +23,18 @@ import mujoco
 import numpy as np
 
 from vmgrasp.grasps.medium_wrap import MediumWrapPregrasp
-from vmgrasp.hand import skin_radius_of
 from vmgrasp.params import Params
 from vmgrasp.planning.mechanisms.base import CORE_LINE, Core, Mechanism, MechanismParts, PreGrasp, add_terminal
 from vmgrasp.planning.mechanisms.common import (
     HAND_REPELLED,
     PALM_SKIN_Y,
     WRAP_ATTRACTED,
+    add_free_hinge,
     add_template_geom,
     attract,
     repulsions,
     side_approach_palm,
-    terminal_distance,
+    terminal_starts,
 )
 from vmgrasp.templates import Cylinder, Template
 
@@ -55,24 +55,18 @@ class MediumWrap(Mechanism):
         core = Core(CORE_LINE, np.asarray(frame.position), frame.rotation[:, 2], template.radius)
         parts = MechanismParts(core=core, repulsions=repulsions(HAND_REPELLED, template.radius, params))
         half = template.height / 2
-        for finger, phalanx in WRAP_ATTRACTED:
-            site = f"rh_att_{finger}{phalanx}"
-            local = frame.inverse().apply(sites[site])
-            name = f"vm_{finger}{phalanx}"
-            radius = terminal_distance(template.radius, skin_radius_of(site), params)
-            body = add_terminal(spec, f"{name}_terminal", np.array([radius, 0.0, 0.0]), params.terminal_mass)
-            slide = body.add_joint(name=f"{name}_axial", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
+        for t in terminal_starts(WRAP_ATTRACTED, frame, template.radius, sites, params):
+            body = add_terminal(spec, t.terminal, np.array([t.distance, 0.0, 0.0]), params.terminal_mass)
+            slide = body.add_joint(name=f"{t.name}_axial", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
             slide.range = [-half, half]
             slide.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-            axial = float(np.clip(local[2], -half, half))
+            axial = float(np.clip(t.local[2], -half, half))
             slide.stiffness[0] = params.k_slide
             slide.springref = axial
             slide.damping[0] = params.c_terminal
-            hinge = body.add_joint(name=f"{name}_angle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
-            hinge.limited = mujoco.mjtLimited.mjLIMITED_FALSE
-            hinge.damping[0] = params.c_terminal * radius**2
+            hinge = add_free_hinge(body, f"{t.name}_angle", [0, 0, 1], params.c_terminal * t.distance**2)
             parts.terminal_qpos[slide.name] = axial
-            parts.terminal_qpos[hinge.name] = math.atan2(local[1], local[0])
-            attract(spec, parts, params, finger, phalanx, f"{name}_terminal")
+            parts.terminal_qpos[hinge.name] = math.atan2(t.local[1], t.local[0])
+            attract(spec, parts, params, t.finger, t.phalanx, t.terminal)
         add_template_geom(spec, mujoco.mjtGeom.mjGEOM_CYLINDER, [template.radius, half, 0])
         return parts

@@ -20,7 +20,6 @@ import mujoco
 import numpy as np
 
 from vmgrasp.grasps.power_sphere import PowerSpherePregrasp
-from vmgrasp.hand import skin_radius_of
 from vmgrasp.params import Params
 from vmgrasp.planning.mechanisms.base import CORE_POINT, Core, Mechanism, MechanismParts, PreGrasp, add_terminal
 from vmgrasp.planning.mechanisms.common import (
@@ -28,12 +27,13 @@ from vmgrasp.planning.mechanisms.common import (
     PALM_SKIN_Y,
     SIDE_APPROACH,
     WRAP_ATTRACTED,
+    add_free_hinge,
     add_template_geom,
     attract,
     frame_quat,
     repulsions,
     side_approach_palm,
-    terminal_distance,
+    terminal_starts,
 )
 from vmgrasp.templates import Sphere, Template
 
@@ -68,18 +68,12 @@ class PowerSphere(Mechanism):
             j.stiffness[0] = params.k_spread
             j.springref = target
         flexion_axis = SIDE_APPROACH[:, 0]  # the palm's x axis in the template frame
-        for finger, phalanx in WRAP_ATTRACTED:
-            site = f"rh_att_{finger}{phalanx}"
-            local = template.pose.inverse().apply(sites[site])
-            name = f"vm_{finger}{phalanx}"
-            radius = terminal_distance(template.radius, skin_radius_of(site), params)
-            quat = frame_quat(local / np.linalg.norm(local), flexion_axis)
-            body = add_terminal(spec, f"{name}_terminal", np.array([radius, 0.0, 0.0]), params.terminal_mass, quat)
+        for t in terminal_starts(WRAP_ATTRACTED, template.pose, template.radius, sites, params):
+            quat = frame_quat(t.local / np.linalg.norm(t.local), flexion_axis)
+            body = add_terminal(spec, t.terminal, np.array([t.distance, 0.0, 0.0]), params.terminal_mass, quat)
             for axis, label in (([0, 0, 1], "flexion"), ([0, 1, 0], "lateral")):
-                hinge = body.add_joint(name=f"{name}_{label}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=axis)
-                hinge.limited = mujoco.mjtLimited.mjLIMITED_FALSE
-                hinge.damping[0] = params.c_terminal * radius**2
+                hinge = add_free_hinge(body, f"{t.name}_{label}", axis, params.c_terminal * t.distance**2)
                 parts.terminal_qpos[hinge.name] = 0.0
-            attract(spec, parts, params, finger, phalanx, f"{name}_terminal")
+            attract(spec, parts, params, t.finger, t.phalanx, t.terminal)
         add_template_geom(spec, mujoco.mjtGeom.mjGEOM_SPHERE, [template.radius, 0, 0])
         return parts
