@@ -34,9 +34,10 @@ DIFFERENCES = """\
   J1 <= J2; the real tendon mechanics differ in detail.
 - **The objects.** Density 400 kg/m^3 and friction 1.0 for every object; the real
   3D-printed objects' masses and surfaces are not published.
-- **The squeeze.** The planned skin ends {squeeze} inside the template, chosen in this
-  simulation (docs/pregrasp.md says how); the authors' code repelled the links' centres
-  (about a finger radius, 9 mm). With less, the hand only cages the object here.
+- **The squeeze.** The planned skin ends {squeeze}
+  inside the template, chosen in this simulation (docs/pregrasp.md says how); the
+  authors' code repelled the links' centres (about a finger radius, 9 mm). With less,
+  the hand only cages the object here.
 - **Supports.** Cylinders on a table, spheres on four beads, boxes on a platform with
   4.5 cm overhang. Pose errors move the hand, not the object, so that objects stay on
   their supports; the paper displaced the object (or the hand) in the real world.
