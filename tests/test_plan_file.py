@@ -71,3 +71,15 @@ def test_not_json(tmp_path):
     path.write_text("{not json")
     with pytest.raises(PlanFileError, match="invalid JSON"):
         Plan.load(path)
+
+
+def test_written_files_get_the_user_s_umask(plan_of, tmp_path):
+    import os
+
+    mask = os.umask(0o027)
+    try:
+        path = plan_of("cylinder", 0.05).save(tmp_path / "plan.json")
+    finally:
+        os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o640
+    assert not list(tmp_path.glob(".*.tmp"))

@@ -1,0 +1,166 @@
+"""The tuning records (benchmarks/tuning/*.toml) and their runner (benchmarks/tune.py)."""
+
+import csv
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+from vmgrasp import grasps
+from vmgrasp.errors import VmgraspError
+from vmgrasp.sweeps.trials import Trial
+
+ROOT = Path(__file__).resolve().parents[1]
+SEARCHES = sorted((ROOT / "benchmarks" / "tuning").glob("*.toml"))
+
+
+def _load_tune():
+    spec = importlib.util.spec_from_file_location("tune", ROOT / "benchmarks" / "tune.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["tune"] = module  # dataclasses look their module up by name
+    spec.loader.exec_module(module)
+    return module
+
+
+tune = _load_tune()
+
+
+def historical_pinch_trials() -> list[Trial]:
+    """benchmarks/heldout_pinch.py's case construction as committed in a2c63bd (the set
+    the pinch was chosen on), kept here verbatim to pin the search file to it."""
+    out = []
+    for size in (0.0125, 0.015, 0.0175, 0.0225, 0.025, 0.0275, 0.0325, 0.035):
+        for error in (-0.01, -0.005, 0.0, 0.005, 0.01):
+            thickness = round(min(max(size + error, 0.004), 0.04), 4)
+            out += [Trial("size", "lateral_pinch", size, thickness, repeat=r) for r in range(2)]
+        for axis, values in (("z", (-0.01, -0.005, 0.005, 0.01)), ("x", (-0.02, 0.02)), ("yaw_z", (-30, 30))):
+            out += [Trial("pose", "lateral_pinch", size, size, axis=axis, value=v) for v in values]
+    return out
+
+
+def test_the_records_exist():
+    assert {p.stem for p in SEARCHES} >= {"lateral_pinch", "power_sphere", "medium_wrap"}
+
+
+@pytest.mark.parametrize("path", SEARCHES, ids=lambda p: p.stem)
+def test_search_file_is_a_valid_record(path):
+    search = tune.load_search(path)
+    entry = grasps.get(search.grasp)
+    assert search.description and search.trials
+    chosen = [c for c in search.candidates if c.chosen]
+    assert len(chosen) == 1 and not chosen[0].pregrasp and not chosen[0].params
+    for c in search.candidates:
+        assert c.note
+        entry.pregrasp.replace(**c.pregrasp)
+        entry.default_params().replace(**c.params)
+    reported = entry.sweep.template_sizes
+    assert all(min(abs(t.template_size - s) for s in reported) > 1e-6 for t in search.trials)
+    lo, hi = entry.template.limits[entry.sweep.shaping_size]
+    assert all(lo <= t.object_size <= hi for t in search.trials)
+
+
+def test_the_pinch_record_is_the_historical_held_out_set():
+    search = tune.load_search(ROOT / "benchmarks" / "tuning" / "lateral_pinch.toml")
+    assert len(search.trials) == 144
+    assert list(search.trials) == historical_pinch_trials()
+    assert search.candidate("chosen").chosen
+
+
+def test_reconstructed_sets_say_so():
+    for name in ("power_sphere", "medium_wrap"):
+        assert "RECONSTRUCTED" in tune.load_search(ROOT / "benchmarks" / "tuning" / f"{name}.toml").description
+
+
+def _write_search(path):
+    path.write_text(
+        """
+grasp = "power_sphere"
+description = "a two-trial test search"
+[cases]
+templates = [0.06]
+size_errors = [-0.01]
+[[candidates]]
+name = "chosen"
+chosen = true
+note = "the default"
+[[candidates]]
+name = "wide_gap"
+note = "a neighbour"
+params = { palm_gap = 0.015 }
+"""
+    )
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ('name = "chosen"\nchosen = true\nnote = "x"\npregrasp = { centre_x = 0.01 }', "must be the current default"),
+        ('name = "a"\nnote = "x"\npregrasp = { no_such_field = 1.0 }', "no_such_field"),
+        ('name = "a"\nnote = "x"\nparams = { spread = -1.0 }', "spread"),
+    ],
+)
+def test_bad_search_files_are_refused(tmp_path, change, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(f'grasp = "power_sphere"\n[cases]\ntemplates = [0.06]\n[[candidates]]\n{change}\n')
+    with pytest.raises((tune.SearchError, VmgraspError), match=message):
+        tune.load_search(path)
+
+
+def test_a_reported_template_is_refused(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text('grasp = "power_sphere"\n[cases]\ntemplates = [0.07]\n[[candidates]]\nname = "c"\nnote = "x"\n'
+                    "chosen = true\n")  # fmt: skip
+    with pytest.raises(tune.SearchError, match="reported sweep size"):
+        tune.load_search(path)
+
+
+def test_tune_runs_resumes_and_scores(tmp_path, capsys):
+    search_file, out = tmp_path / "tiny.toml", tmp_path / "out"
+    _write_search(search_file)
+    assert tune.main([str(search_file), "--workers", "1", "--out", str(out)]) == 0
+    with (out / "results.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["candidate"] for r in rows] == ["chosen", "wide_gap"]
+    assert {r["trial_id"] for r in rows} == {"size/power_sphere/t0.0600/o0.0500/-+0.0000/r0/-x1.0000"}
+    assert all(r["status"] in ("success", "failure", "invalid", "unstable") and r["success"] in "01" for r in rows)
+    scores = (out / "scores.md").read_text()
+    assert "| **chosen** |" in scores and "| wide_gap |" in scores and "the default" in scores
+    assert scores in capsys.readouterr().out
+    held = {r["candidate"]: r["success"] for r in rows}
+    assert f"| **chosen** | {held['chosen']}/1 |" in scores
+
+    # a torn last line is cut off; a rerun runs only what is missing
+    text = (out / "results.csv").read_text()
+    (out / "results.csv").write_text(text + text.splitlines()[-1][:20])
+    assert tune.main([str(search_file), "--workers", "1", "--out", str(out), "--only", "chosen"]) == 0
+    assert (out / "results.csv").read_text() == text
+    assert "0 trials run" in capsys.readouterr().err
+
+
+def test_a_refused_plan_counts_its_template_as_not_held(tmp_path):
+    search_file, out = tmp_path / "refused.toml", tmp_path / "out"
+    search_file.write_text(
+        """
+grasp = "lateral_pinch"
+[cases]
+templates = [0.015]
+size_errors = [0.0]
+pose = [{ axis = "z", values = [0.005] }]
+[[candidates]]
+name = "chosen"
+chosen = true
+note = "not run here"
+[[candidates]]
+name = "thumb_far"
+note = "no thumb posture clears the box by 5 cm"
+pregrasp = { thumb_clearance = 0.05 }
+"""
+    )
+    assert tune.main([str(search_file), "--workers", "1", "--out", str(out), "--only", "thumb_far"]) == 0
+    with (out / "results.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 2 and all(r["status"] == "invalid" and r["success"] == "0" for r in rows)
+    assert all("no open thumb posture clears" in r["reason"] for r in rows)
+    scores = (out / "scores.md").read_text()
+    assert "| thumb_far | 0/2 | 2 |" in scores and "| **chosen** | not run |" in scores
