@@ -85,7 +85,7 @@ def test_evaluating_a_plan_file_loads_nothing_of_the_planner(plan_of, tmp_path):
 
 
 def test_planning_loads_neither_rerun_nor_the_cli():
-    loaded = _loaded_after("import vmgrasp\nvmgrasp.plan(vmgrasp.Sphere(), overrides={'max_time': 0.2})")
+    loaded = _loaded_after("import vmgrasp\nvmgrasp.plan(vmgrasp.FlatBox())")
     assert "vmgrasp.planning.planner" in loaded
     assert not _under(loaded, "rerun", "vmgrasp.viz", "vmgrasp.cli", "vmgrasp.execution", "vmgrasp.sweeps")
 

@@ -78,7 +78,7 @@ def test_bad_input_exits_2_without_writing(tmp_path, args, message):
 
 def test_plan_writes_rerun_recording(tmp_path):
     rrd = tmp_path / "plan.rrd"
-    r = run("plan", "cylinder", "--diameter", "0.04", "--rrd", str(rrd), "--param", "max_time=1.5")
+    r = run("plan", "cylinder", "--diameter", "0.04", "--rrd", str(rrd))
     assert r.returncode == 0, r.stderr
     assert rrd.stat().st_size > 0 and f"Rerun recording written to {rrd}" in r.stdout
 
@@ -130,7 +130,7 @@ def test_failed_grasp_exits_0(tmp_path):
 )
 def test_evaluate_bad_input(tmp_path, args, message):
     out = tmp_path / "plan.json"
-    assert run("plan", "cylinder", "--out", str(out), "--param", "max_time=0.5").returncode == 0
+    assert run("plan", "box", "--out", str(out)).returncode == 0
     r = run("evaluate", str(out), *args)
     assert r.returncode == 2 and message in r.stderr
 

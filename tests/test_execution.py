@@ -127,3 +127,57 @@ def test_boxes_a_centimetre_nearer_the_thumb_are_lifted(plan_of):
         cases.append(Case(moved, object_from_template(plan.template)))
     outcomes = evaluate_many(cases, protocol="lift", nthread=2)
     assert [o.status for o in outcomes] == ["success"] * 3, [o.reason for o in outcomes]
+
+
+def test_reported_normal_forces_are_those_of_the_simulated_state(plan_of):
+    """The outcome's per-finger normal forces against an independent computation: a live
+    MjData stepped with mj_step through the same commands, its contact forces read with
+    mj_contactForce at the end of the closure. With the servo commands left out (as once
+    happened) the index, middle and ring fingers read 0 N while they press 1-3 N."""
+    import mujoco
+
+    from vmgrasp.execution import get_protocol
+    from vmgrasp.execution.evaluate import Schedule, initial_state
+
+    plan = plan_of("cylinder", 0.05)
+    outcome = evaluate(plan)
+    world = build_world(plan.palm_pose, object_from_template(plan.template), plan.wrist())
+    model = world.model
+    data = mujoco.MjData(model)
+    mujoco.mj_setState(model, data, initial_state(plan, world), mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    schedule = Schedule(plan, [world], get_protocol("lift"))
+    controls = schedule.controls(0, schedule.grasp_steps, lift=False)[0]
+    for row in controls:
+        data.ctrl[:] = row[: model.nu]
+        data.mocap_pos[0] = row[model.nu : model.nu + 3]
+        data.mocap_quat[0] = row[model.nu + 3 :]
+        mujoco.mj_step(model, data)
+    mujoco.mj_forward(model, data)
+    live: dict[str, float] = {}
+    wrench = np.zeros(6)
+    for i in range(data.ncon):
+        c = data.contact[i]
+        bodies = {int(model.geom_bodyid[c.geom1]), int(model.geom_bodyid[c.geom2])}
+        if world.object_body not in bodies:
+            continue
+        hand = [b for b in bodies if b in world.finger_of_body]
+        if hand:
+            mujoco.mj_contactForce(model, data, i, wrench)
+            finger = world.finger_of_body[hand[0]]
+            live[finger] = live.get(finger, 0.0) + wrench[0]
+    assert set(live) == set(outcome.normal_force)
+    for finger, force in live.items():
+        assert outcome.normal_force[finger] == pytest.approx(force, rel=0.05, abs=0.05), finger
+    assert min(outcome.normal_force[f] for f in ("ff", "mf", "rf")) > 0.5  # they press
+
+
+def test_a_simulation_that_warns_is_unstable_and_writes_no_log(plan_of, tmp_path, monkeypatch):
+    """An absurdly dense ball (1e15 kg/m^3) makes MuJoCo warn (huge QACC); the warning is the
+    reason, only that case is charged with it, and no MUJOCO_LOG.TXT appears."""
+    monkeypatch.chdir(tmp_path)
+    plan = plan_of("sphere", 0.07)
+    heavy = object_from_template(plan.template, density=1e15)
+    bad, good = evaluate_many([Case(plan, heavy), Case(plan, object_from_template(plan.template))])
+    assert bad.status == "unstable" and bad.reason.startswith("MuJoCo warned during the simulation: Nan, Inf or huge")
+    assert good.success, good.reason
+    assert not list(tmp_path.iterdir())

@@ -106,7 +106,7 @@ def test_toml_file_overrides(tmp_path):
 def test_a_pregrasp_change_moves_the_hand(plan_of):
     """The axis 1 cm higher along the fingers puts the palm 1 cm lower along the template's y."""
     default = plan_of("cylinder", 0.05)
-    moved = vmgrasp.plan(vmgrasp.Cylinder(diameter=0.05), pregrasp={"axis_height": 0.095}, overrides={"max_time": 0.5})
+    moved = vmgrasp.plan(vmgrasp.Cylinder(diameter=0.05), pregrasp={"axis_height": 0.095})
     shift = np.subtract(moved.palm_pose.position, default.palm_pose.position)
     np.testing.assert_allclose(shift, [0.0, 0.01, 0.0], atol=1e-12)  # fingers run along the template's -y
     assert moved.pregrasp["axis_height"] == 0.095

@@ -78,10 +78,22 @@ def test_determinism(plan_of):
 
 
 def test_numpy_backend_gives_the_same_plan():
-    template = vmgrasp.Sphere(diameter=0.07)
-    fast = vmgrasp.plan(template, overrides={"max_time": 1.0})
-    slow = vmgrasp.plan(template, overrides={"max_time": 1.0}, backend="numpy")
-    np.testing.assert_allclose(fast.q, slow.q, atol=1e-9)
+    """The first second of the sphere's closure, stepped with either callback."""
+    from vmgrasp.planning.planner import simulate
+
+    entry = grasps.get("power_sphere")
+    coupled = build_coupled_model(vmgrasp.Sphere(diameter=0.07), entry, entry.default_params().replace(max_time=1.0))
+    fast = simulate(coupled)
+    slow = simulate(coupled, backend="numpy")
+    np.testing.assert_allclose(fast.qpos, slow.qpos, atol=1e-9)
+
+
+def test_a_plan_that_never_reaches_the_template_is_refused():
+    """k0 = 0: no contractive spring pulls, the hand settles open with every gap 23-74 mm."""
+    with pytest.raises(PlanningError, match=r"never reached the template: no finger came within 1 mm .* 23-74 mm away"):
+        vmgrasp.plan(vmgrasp.Cylinder(diameter=0.05), overrides={"k0": 0.0})
+    with pytest.raises(PlanningError, match="only th came within 1 mm"):
+        vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"max_time": 2.0})
 
 
 def test_pose_only_moves_the_hand(plan_of):

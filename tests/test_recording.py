@@ -12,7 +12,7 @@ chunk = pytest.importorskip("rerun.chunk")
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
     path = tmp_path_factory.mktemp("rrd") / "plan.rrd"
-    run = plan_run(vmgrasp.Sphere(diameter=0.07), overrides={"max_time": 2.0})
+    run = plan_run(vmgrasp.Cylinder(diameter=0.05))
     record_plan(run, path)
     plan = run.plan
     chunks = list(chunk.RrdReader(str(path)).store().stream())

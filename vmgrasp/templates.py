@@ -18,6 +18,10 @@ import numpy as np
 from vmgrasp.errors import TemplateError, UnknownNameError
 from vmgrasp.poses import Pose
 
+WORKSPACE = 10.0
+"""[m] a template's centre must lie within this distance of the world origin on each axis,
+a generous robot workspace (far positions such as 1e300 m overflow MuJoCo's arithmetic)."""
+
 
 def _check_size(kind: str, name: str, value: float, lo: float, hi: float) -> float:
     try:
@@ -48,6 +52,11 @@ class Template:
     def __post_init__(self) -> None:
         if not isinstance(self.pose, Pose):
             raise TemplateError(f"pose must be a Pose, got {type(self.pose).__name__}")
+        far = max(abs(v) for v in self.pose.position)
+        if far > WORKSPACE:
+            raise TemplateError(
+                f"{self.kind} position {self.pose.position} m is more than {WORKSPACE:g} m from the origin on an axis"
+            )
         for name, (lo, hi) in self.limits.items():
             object.__setattr__(self, name, _check_size(self.kind, name, getattr(self, name), lo, hi))
 

@@ -8,6 +8,7 @@ loop per step; cases that share a plan and model sizes share one rollout call.
 from __future__ import annotations
 
 import copy
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -19,6 +20,7 @@ from vmgrasp.execution.objects import RealObject, object_from_template
 from vmgrasp.execution.protocols import LiftTest, Protocol, ShakeTest, get_protocol
 from vmgrasp.execution.world import World, build_world
 from vmgrasp.hand import COUPLED_FINGERS, JOINT_NAMES
+from vmgrasp.mujoco_warnings import captured_warnings
 from vmgrasp.outcome import Outcome
 from vmgrasp.plan_file import Plan
 
@@ -128,10 +130,16 @@ def _relative_motion(sensors: np.ndarray, slices: dict[str, slice], ref: np.ndar
     return drift, float(np.degrees(np.max(2 * np.arccos(dots))))
 
 
-def _contact_summary(world: World, state: np.ndarray) -> tuple[dict[str, int], dict[str, float], float]:
+def _contact_summary(
+    world: World, state: np.ndarray, controls: np.ndarray
+) -> tuple[dict[str, int], dict[str, float], float]:
+    """Per finger, hand-object contacts and their total normal force [N], and the deepest
+    penetration [m], at a simulated state with the controls that act on it (servo targets,
+    arm pose: without them the servos would not press and the forces would be wrong)."""
     model = world.model
     data = mujoco.MjData(model)
     mujoco.mj_setState(model, data, state, _STATE_SPEC)
+    mujoco.mj_setState(model, data, controls, _CONTROL_SPEC)
     mujoco.mj_forward(model, data)
     counts: dict[str, int] = {}
     forces: dict[str, float] = {}
@@ -234,7 +242,11 @@ def evaluate_many(cases: Sequence[Case], *, protocol: str = "lift", nthread: int
     worlds = [build_world(c.plan.palm_pose, c.obj, c.plan.wrist()) for c in cases]
     groups: dict[tuple, list[int]] = {}
     for i, (case, world) in enumerate(zip(cases, worlds, strict=True)):
-        overlap = start_overlap(case.plan, world)
+        with captured_warnings() as warnings:
+            overlap = start_overlap(case.plan, world)
+        if warnings:
+            outcomes[i] = _fixed_outcome(case, proto, "unstable", f"MuJoCo warned at the start: {warnings[0]}")
+            continue
         if overlap is not None:
             outcomes[i] = _fixed_outcome(case, proto, "invalid", f"the open hand starts inside: {overlap[0]} "
                                          f"by {overlap[1] * 1000:.1f} mm")  # fmt: skip
@@ -247,12 +259,26 @@ def evaluate_many(cases: Sequence[Case], *, protocol: str = "lift", nthread: int
     runner = _Runner(nthread)
     try:
         for indices in groups.values():
-            for i, outcome in zip(indices, _evaluate_group([cases[i] for i in indices], [worlds[i] for i in indices],
-                                                           proto, runner), strict=True):  # fmt: skip
+            judged = _judge_watching_warnings([cases[i] for i in indices], [worlds[i] for i in indices], proto, runner)
+            for i, outcome in zip(indices, judged, strict=True):
                 outcomes[i] = outcome
     finally:
         runner.close()
     return outcomes  # type: ignore[return-value]
+
+
+def _judge_watching_warnings(cases: list[Case], worlds: list[World], protocol: Protocol, runner: _Runner):
+    """Judge a group; a case whose simulation raised a MuJoCo warning is ``unstable``, with
+    the warning in its reason. A group that warned is judged again case by case, so that
+    the warning is charged to the case that raised it."""
+    with captured_warnings() as warnings:
+        outcomes = _evaluate_group(cases, worlds, protocol, runner)
+    if not warnings:
+        return outcomes
+    if len(cases) > 1:
+        return [_judge_watching_warnings([c], [w], protocol, runner)[0] for c, w in zip(cases, worlds, strict=True)]
+    return [dataclasses.replace(outcomes[0], status="unstable",
+                                reason=f"MuJoCo warned during the simulation: {warnings[0]}")]  # fmt: skip
 
 
 def _j1_over_j2(plan: Plan) -> float:
@@ -280,7 +306,8 @@ def _evaluate_group(cases: list[Case], worlds: list[World], protocol: Protocol, 
     models = [w.model for w in worlds]
     states = np.array([initial_state(c.plan, w) for c, w in zip(cases, worlds, strict=True)])
     grasped, sens_grasp = runner.run(models, states, schedule, 0, schedule.grasp_steps, False, nsens)
-    summaries = [_contact_summary(w, s) for w, s in zip(worlds, grasped, strict=True)]
+    last = schedule.controls(schedule.grasp_steps - 1, 1, lift=False)[:, 0]  # the controls of the last grasp step
+    summaries = [_contact_summary(w, s, c) for w, s, c in zip(worlds, grasped, last, strict=True)]
     settle_z = sens_grasp[:, schedule.settle - 1, slices["obj_pos"]][:, 2]
     limits = protocol.limits
     results: list[Outcome] = []
@@ -403,7 +430,7 @@ def evaluate_traced(
                                  f"by {overlap[1] * 1000:.1f} mm")  # fmt: skip
         runner.recorded = [initial_state(plan, world)[None]]
     else:
-        outcome = _evaluate_group([case], [world], proto, runner)[0]
+        outcome = _judge_watching_warnings([case], [world], proto, runner)[0]
     # the grasp (and lift) run has one trajectory; shake6's pushes follow it one after another
     single = [r[0] for r in runner.recorded if r.shape[0] == 1]
     pushes = [r for r in runner.recorded if r.shape[0] > 1]

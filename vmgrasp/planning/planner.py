@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -18,11 +17,12 @@ from vmgrasp.diagnostics import Diagnostics
 from vmgrasp.errors import PlanningError
 from vmgrasp.grasps import GraspType, PregraspConfig
 from vmgrasp.hand import HAND_NAME, JOINT_NAMES
+from vmgrasp.mujoco_warnings import captured_warnings
 from vmgrasp.params import Params
 from vmgrasp.plan_file import Plan
 from vmgrasp.planning.callback import virtual_forces_installed
 from vmgrasp.planning.coupled_model import CoupledModel, build_coupled_model
-from vmgrasp.planning.measure import compute_diagnostics
+from vmgrasp.planning.measure import ARRIVAL_GAP, compute_diagnostics
 from vmgrasp.templates import Template
 from vmgrasp.trajectory import Trajectory
 
@@ -31,6 +31,11 @@ CHUNK_TIME = 0.25
 
 ENERGY_TOLERANCE = 1e-6
 """Allowed growth [J] of the total energy over a plan before it counts as diverging."""
+
+MIN_FINGERS_REACHED = 2
+"""A plan must bring at least this many fingers (the thumb counts as one) to the template:
+an attracted point of each within ARRIVAL_GAP of the surface. Fewer is no grasp (a pinch
+needs two; with k0 = 0 no finger moves at all)."""
 
 
 @dataclass(frozen=True)
@@ -89,7 +94,7 @@ def simulate(coupled: CoupledModel, *, backend: str = "native") -> Trajectory:
     calm = 0
     settled = False
     start = time.perf_counter()
-    with virtual_forces_installed(model, data, coupled.table, backend), _captured_warnings() as warnings:
+    with virtual_forces_installed(model, data, coupled.table, backend), captured_warnings() as warnings:
         mujoco.mj_forward(model, data)
         mujoco.mj_getState(model, data, state, state_spec)
         while len(samples) <= n_samples and not settled:
@@ -122,18 +127,6 @@ def _calm_runs(moving: np.ndarray, calm_before: int) -> np.ndarray:
     index = np.arange(len(moving))
     last_moving = np.maximum.accumulate(np.where(moving, index, -1))
     return np.where(last_moving >= 0, index - last_moving, index + 1 + calm_before)
-
-
-@contextmanager
-def _captured_warnings() -> Iterator[list[str]]:
-    """Collect MuJoCo's warning texts instead of printing them; restore the handler after."""
-    previous = mujoco.get_mju_user_warning()
-    texts: list[str] = []
-    mujoco.set_mju_user_warning(lambda text: texts.append(str(text).strip()))
-    try:
-        yield texts
-    finally:
-        mujoco.set_mju_user_warning(previous)
 
 
 def _check_health(data: mujoco.MjData, chunk: np.ndarray, warnings: list[str], t: float) -> None:
@@ -172,6 +165,7 @@ def plan_run(
         raise PlanningError(
             f"the planning simulation gained {diagnostics.energy_growth:.3g} J of energy (it must be passive)"
         )
+    _check_reached(diagnostics)
     diagnostics = diagnostics.with_compute_time(time.perf_counter() - start)
     result = Plan(
         hand=HAND_NAME,
@@ -186,6 +180,20 @@ def plan_run(
         pregrasp=coupled.config.to_dict(),
     )
     return PlanningRun(result, coupled, traj)
+
+
+def _check_reached(diagnostics: Diagnostics) -> None:
+    """Raise PlanningError if fewer than MIN_FINGERS_REACHED fingers reached the template."""
+    arrived = {site.removeprefix("rh_att_")[:2] for site, t in diagnostics.arrival_time.items() if t is not None}
+    if len(arrived) >= MIN_FINGERS_REACHED:
+        return
+    gaps = [g for site, g in diagnostics.final_gap.items() if site.removeprefix("rh_att_")[:2] not in arrived]
+    which = f"only {', '.join(sorted(arrived))} came" if arrived else "no finger came"
+    raise PlanningError(
+        f"the hand never reached the template: {which} within {ARRIVAL_GAP * 1000:g} mm of its surface in "
+        f"{diagnostics.closure_time:.1f} s (the other attracted points end {min(gaps) * 1000:.0f}-"
+        f"{max(gaps) * 1000:.0f} mm away); give it more time (max_time) or stronger springs (k0)"
+    )
 
 
 def plan(
