@@ -67,9 +67,43 @@ def _fail(message: str) -> None:
 
 
 def _check_parent(*paths: Path | None) -> None:
+    """Refuse output files that cannot be written, before any work: a folder, an empty
+    name, a missing or unwritable folder."""
     for path in paths:
-        if path is not None and not path.parent.exists():
+        if path is None:
+            continue
+        if str(path) in ("", ".") or path.is_dir():
+            _fail(f"{str(path) or repr('')} is a folder; give a file name")
+        if not path.parent.exists():
             _fail(f"directory {path.parent} does not exist")
+        if not path.parent.is_dir():
+            _fail(f"{path.parent} is not a directory")
+        _probe_writable(path.parent)
+
+
+def _check_out_folder(folder: Path) -> None:
+    """Refuse an output folder that is a file or cannot be created or written."""
+    if folder.exists() and not folder.is_dir():
+        _fail(f"{folder} exists and is not a folder")
+    existing = folder
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        _fail(f"{existing} is not a directory")
+    _probe_writable(existing)
+
+
+def _probe_writable(folder: Path) -> None:
+    """Create and remove a temporary file in ``folder`` (permissions, read-only file systems)."""
+    import os
+    import tempfile
+
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".vmgrasp-probe-", dir=folder)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        _fail(f"cannot write to {folder}: {exc.strerror}")
 
 
 def _template(kind: str, position: str, orientation: str, sizes: dict[str, float]) -> Template:
@@ -280,6 +314,7 @@ def _evaluate_command(
     _check_protocol(protocol)
     _check_parent(rrd)
     loaded = Plan.load(plan_file)
+    grasps.for_plan(loaded.grasp, loaded.template.kind, str(plan_file))
     given = {k: v for k, v in sizes.items() if v is not None}
     result = _evaluate(loaded, given, parse_vector(offset, 3, "--offset"), parse_rotations(rotate or []), protocol,
                        density, friction, rrd)  # fmt: skip
@@ -316,7 +351,7 @@ def replan_command(
 
     _check_parent(out, rrd)
     loaded = Plan.load(plan_file)
-    entry = grasps.get(loaded.grasp)
+    entry = grasps.for_plan(loaded.grasp, loaded.template.kind, str(plan_file))
     config = None if loaded.pregrasp is None else type(entry.pregrasp).from_dict(loaded.pregrasp)
     if config is None and not json_:
         typer.echo("note: the file records no pre-grasp (written before it was recorded); using the defaults")
@@ -375,9 +410,10 @@ def sweep_command(
     )
 
     from vmgrasp.sweeps import sweep
+    from vmgrasp.sweeps.runner import check_workers
 
-    if workers < 1:
-        _fail("--workers must be at least 1")
+    _check_out_folder(out)
+    check_workers(workers)
     console = Console(stderr=True)
     columns = (TextColumn("sweep {task.description}"), BarColumn(), MofNCompleteColumn(),
                TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), TimeRemainingColumn())  # fmt: skip
@@ -438,24 +474,31 @@ def _print_sweep_summary(result) -> None:
 
 
 def main() -> None:
-    """Entry point: run the app, turning every VmgraspError into one line and exit code 2."""
+    """Entry point: every error the user can cause is one line ``error: ...`` and exit code 2."""
     try:
         code = app(standalone_mode=False)
         if isinstance(code, int) and code:
             sys.exit(code)
-    except VmgraspError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        sys.exit(2)
     except typer.Exit as exc:
         sys.exit(exc.exit_code)
     except (typer.Abort, KeyboardInterrupt):
         typer.echo("aborted", err=True)
         sys.exit(130)
-    except Exception as exc:  # Typer's (vendored click) usage errors
-        if hasattr(exc, "show") and hasattr(exc, "exit_code"):
-            exc.show()
-            sys.exit(2)
-        raise
+    except typer.TyperException as exc:  # Typer's own parsing errors (its bundled click's)
+        ctx = getattr(exc, "ctx", None)
+        if type(exc).__name__ == "NoArgsIsHelpError" and ctx is not None:  # a bare group: show its help
+            typer.echo(ctx.get_help())
+            sys.exit(0)
+        hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+        typer.echo(f"error: {exc.format_message()}{hint}", err=True)
+        sys.exit(2)
+    except VmgraspError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        sys.exit(2)
+    except OSError as exc:  # a write that failed after the checks (disk full, a path removed meanwhile)
+        where = f" {exc.filename}" if exc.filename else ""
+        typer.echo(f"error: cannot write{where}: {exc.strerror or exc}", err=True)
+        sys.exit(2)
 
 
 if __name__ == "__main__":

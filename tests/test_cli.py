@@ -130,7 +130,7 @@ def test_failed_grasp_exits_0(tmp_path):
 )
 def test_evaluate_bad_input(tmp_path, args, message):
     out = tmp_path / "plan.json"
-    assert run("plan", "box", "--out", str(out)).returncode == 0
+    assert run("plan", "cylinder", "--out", str(out)).returncode == 0
     r = run("evaluate", str(out), *args)
     assert r.returncode == 2 and message in r.stderr
 

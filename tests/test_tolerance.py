@@ -16,7 +16,27 @@ def test_contiguous_interval_around_the_centre():
     assert contiguous_interval(points, 0.035) == Interval(0.03, 0.04)
     assert contiguous_interval(points, 0.025) is None
     assert contiguous_interval(points, 0.06) is None
-    assert contiguous_interval({0.0: True}, 0.0) == Interval(0.0, 0.0)
+    assert contiguous_interval({0.0: True}, 0.0) == Interval(0.0, 0.0, lo_open=True, hi_open=True)
+    # the grid's edge ends a run that still succeeds: a lower bound on that side
+    edge = contiguous_interval({-0.01: False, 0.0: True, 0.005: True}, 0.0)
+    assert edge == Interval(0.0, 0.005, lo_open=False, hi_open=True) and edge.capped
+
+
+def test_a_capped_interval_is_reported_as_a_lower_bound_not_a_miss(tmp_path):
+    """The quick grid tries one step each way: an axis whose every trial succeeds has not
+    missed its target, the grid simply stopped."""
+    from vmgrasp.sweeps.report import write_report
+
+    rows = [{"sweep": "pose", "grasp": "medium_wrap", "template_size": 0.05, "axis": "x", "value": v,
+             "success": "1", "status": "success"} for v in (-0.005, 0.0, 0.005)]  # fmt: skip
+    text = write_report(rows, tmp_path / "r.md", protocol="lift", versions="test").read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| medium_wrap | x |"))
+    assert "not shown: the grid ends first (a lower bound)" in row and "missed" not in row
+    assert "lower and upper ends at the grid's edge: at least this" in row
+    rows[0] = {**rows[0], "success": "0", "status": "failure"}
+    text = write_report(rows, tmp_path / "r.md", protocol="lift", versions="test").read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| medium_wrap | x |"))
+    assert "| missed |" not in row and "grid ends first" in row  # the upper end is still the grid's
 
 
 def _size_row(t, o, success, repeat=0):

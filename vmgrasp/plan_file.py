@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,6 +15,7 @@ from vmgrasp.diagnostics import Diagnostics
 from vmgrasp.errors import PlanFileError, VmgraspError
 from vmgrasp.hand import COMMANDED_JOINTS, HAND_NAME, JOINT_NAMES, WRIST_JOINTS, j0_columns
 from vmgrasp.params import Params
+from vmgrasp.plan_schema import MAX_FILE_BYTES, MAX_JOINT_ANGLE, PLAN_SCHEMA
 from vmgrasp.poses import Pose
 from vmgrasp.templates import Template
 
@@ -113,13 +115,21 @@ class Plan:
         """
         path = Path(path)
         try:
-            text = path.read_text()
+            if path.is_dir():
+                raise PlanFileError(f"{path} is a folder, not a plan file")
+            if path.stat().st_size > MAX_FILE_BYTES:
+                raise PlanFileError(f"{path} is larger than a plan file can be ({MAX_FILE_BYTES // 2**20} MB)")
+            text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise PlanFileError(f"cannot read plan file {path}: {exc.strerror}") from None
+        except UnicodeDecodeError:
+            raise PlanFileError(f"{path} is not a plan file: not UTF-8 text") from None
         try:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise PlanFileError(f"{path} is not a plan file: invalid JSON ({exc.msg} at line {exc.lineno})") from None
+        except RecursionError:
+            raise PlanFileError(f"{path} is not a plan file: JSON nested too deeply") from None
         return Plan.from_dict(data, source=str(path))
 
     @staticmethod
@@ -136,10 +146,13 @@ class Plan:
         if not isinstance(data, dict):
             raise fail("the top level must be a JSON object")
         if data.get("format") != FORMAT:
-            raise fail(f"format must be {FORMAT!r}, got {data.get('format')!r}")
+            raise fail(f"format must be {FORMAT!r}, got {_short(data.get('format'))}")
         for key in ("hand", "grasp", "template", "palm_pose", "joint_names", "times", "positions", "params"):
             if key not in data:
                 raise fail(f"missing field {key!r}")
+        problem = _schema_problem(data)
+        if problem is not None:
+            raise fail(problem)
         if data["hand"] != HAND_NAME:
             raise fail(f"hand must be {HAND_NAME!r}, got {data['hand']!r}")
         if not isinstance(data["grasp"], str) or not data["grasp"]:
@@ -168,6 +181,8 @@ class Plan:
             raise fail(f"positions must have shape ({len(times)}, {len(JOINT_NAMES)}), got {q.shape}")
         if not (np.all(np.isfinite(times)) and np.all(np.isfinite(q))):
             raise fail("times and positions must be finite")
+        if np.max(np.abs(q)) > MAX_JOINT_ANGLE:
+            raise fail(f"positions must be joint angles within +-{MAX_JOINT_ANGLE:g} rad")
         if times[0] != 0.0 or np.any(np.diff(times) <= 0):
             raise fail("times must start at 0 and increase strictly")
         try:
@@ -186,6 +201,31 @@ class Plan:
             diagnostics=diagnostics,
             pregrasp=pregrasp,
         )
+
+
+def _short(value: Any) -> str:
+    """A value for a one-line message (long texts cut)."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _schema_problem(data: dict[str, Any]) -> str | None:
+    """The first violation of PLAN_SCHEMA, as 'at FIELD: what' (None when valid)."""
+    import jsonschema
+
+    error = jsonschema.exceptions.best_match(_validator().iter_errors(data))
+    if error is None:
+        return None
+    where = "/".join(str(p) for p in list(error.absolute_path)[:4]) or "the top level"
+    message = error.message if len(error.message) <= 100 else error.message[:97] + "..."
+    return f"at {where}: {message}"
+
+
+@functools.cache
+def _validator():
+    import jsonschema
+
+    return jsonschema.Draft202012Validator(PLAN_SCHEMA)
 
 
 load_plan = Plan.load

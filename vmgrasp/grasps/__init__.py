@@ -10,7 +10,7 @@ from __future__ import annotations
 from vmgrasp.grasps import lateral_pinch, medium_wrap, power_sphere
 from vmgrasp.grasps.config import PregraspConfig
 from vmgrasp.grasps.entry import GraspType, PoseAxis, SweepConfig
-from vmgrasp.grasps.registry import entries, for_template, get, names, register
+from vmgrasp.grasps.registry import entries, for_plan, for_template, get, names, register
 
 for _module in (medium_wrap, power_sphere, lateral_pinch):
     register(_module.ENTRY)
@@ -36,6 +36,7 @@ __all__ = [
     "SweepConfig",
     "default_params",
     "entries",
+    "for_plan",
     "for_template",
     "get",
     "names",

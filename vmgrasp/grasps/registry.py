@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from vmgrasp.errors import UnknownNameError
+from vmgrasp.errors import PlanFileError, UnknownNameError
 from vmgrasp.grasps.entry import GraspType
 from vmgrasp.templates import TEMPLATE_KINDS
 
@@ -54,3 +54,19 @@ def for_template(kind: str) -> GraspType:
         if entry.template.kind == kind:
             return entry
     raise UnknownNameError("template kind", kind, sorted({e.template.kind for e in _REGISTRY.values()}))
+
+
+def for_plan(grasp: str, template_kind: str, source: str = "plan") -> GraspType:
+    """The entry of a plan's grasp type, checked against the plan's template kind.
+
+    Raises:
+        PlanFileError: for an unknown grasp type or one that plans for another template kind.
+    """
+    if grasp not in _REGISTRY:
+        raise PlanFileError(f"{source}: unknown grasp type {grasp!r}; known: {', '.join(_REGISTRY)}")
+    entry = _REGISTRY[grasp]
+    if entry.template.kind != template_kind:
+        raise PlanFileError(
+            f"{source}: grasp type {grasp} plans for a {entry.template.kind}, but the template is a {template_kind}"
+        )
+    return entry

@@ -236,8 +236,9 @@ def replan(plan_: Plan, *, backend: str = "native") -> Plan:
     with the grasp type's current default pre-grasp.
 
     Raises:
-        VmgraspError: for a recorded grasp type or pre-grasp this version does not know.
+        VmgraspError: for a recorded grasp type or pre-grasp this version does not know, or
+            a grasp type that does not plan for the recorded template.
     """
-    entry = grasps.get(plan_.grasp)
+    entry = grasps.for_plan(plan_.grasp, plan_.template.kind)
     config = None if plan_.pregrasp is None else type(entry.pregrasp).from_dict(plan_.pregrasp)
     return plan(plan_.template, grasp=entry.name, params=plan_.params, pregrasp=config, backend=backend)

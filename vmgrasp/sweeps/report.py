@@ -62,9 +62,16 @@ def _cm(v: float) -> str:
 def _interval(i: Interval | None, kind: str) -> str:
     if i is None:
         return "none (the unperturbed case fails)"
-    if kind == "translation":
-        return f"{i.lo * 100:+.1f} to {i.hi * 100:+.1f} cm"
-    return f"{i.lo:+.0f} to {i.hi:+.0f} deg"
+    text = f"{i.lo * 100:+.1f} to {i.hi * 100:+.1f} cm" if kind == "translation" else f"{i.lo:+.0f} to {i.hi:+.0f} deg"
+    return text + _edges(i)
+
+
+def _edges(i: Interval) -> str:
+    """" (... at the grid's edge)" for an interval that the grid, not a failure, ended."""
+    ends = [name for name, flag in (("lower", i.lo_open), ("upper", i.hi_open)) if flag]
+    if not ends:
+        return ""
+    return f" ({' and '.join(ends)} end{'s' if len(ends) > 1 else ''} at the grid's edge: at least this)"
 
 
 def _reaches(value: float, target: float) -> bool:
@@ -72,10 +79,12 @@ def _reaches(value: float, target: float) -> bool:
     return value >= target - 1e-9
 
 
-def _verdict(value: float, floor: float, aim: float) -> str:
-    """ "met" / "missed" against the floor, with " (aim met)" when the aim is reached too."""
-    verdict = "met" if _reaches(value, floor) else "missed"
-    return verdict + " (aim met)" if _reaches(value, aim) else verdict
+def _verdict(value: float, floor: float, aim: float, capped: bool = False) -> str:
+    """ "met" / "missed" against the floor, with " (aim met)" when the aim is reached too. A
+    value that the grid's edge capped is a lower bound: not reached there is not "missed"."""
+    if not _reaches(value, floor):
+        return "not shown: the grid ends first (a lower bound)" if capped else "missed"
+    return "met (aim met)" if _reaches(value, aim) else "met"
 
 
 def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: str, versions: str) -> Path:
@@ -113,9 +122,10 @@ def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: 
                              f"{'missed' if middle else ''} |")  # fmt: skip
                 continue
             below, above = t - interval.lo, interval.hi - t
-            verdict = _verdict(min(below, above), floor, aim) if middle else ""
+            capped = interval.lo_open if below <= above else interval.hi_open
+            verdict = _verdict(min(below, above), floor, aim, capped) if middle else ""
             lines.append(
-                f"| {grasp} | {t * 100:g} cm | {interval.lo * 100:g} to {interval.hi * 100:g} cm | "
+                f"| {grasp} | {t * 100:g} cm | {interval.lo * 100:g} to {interval.hi * 100:g} cm{_edges(interval)} | "
                 f"{below * 100:.1f} / {above * 100:.1f} cm | {verdict} |"
             )
         lines.append("")
@@ -146,8 +156,10 @@ def write_report(rows: Sequence[Mapping[str, object]], path: Path, *, protocol: 
             )
             floor, aim = TARGETS[kind]
             span = 0.0 if common is None else common.hi - common.lo
-            verdict = "missed" if common is None else _verdict(span, floor, aim)
+            verdict = "missed" if common is None else _verdict(span, floor, aim, common.capped)
             sides = "yes" if common is not None and _reaches(min(-common.lo, common.hi), floor) else "no"
+            if sides == "no" and common is not None and common.capped:
+                sides = "not shown (grid edge)"
             span_text = f"{span * 100:.1f} cm" if kind == "translation" else f"{span:.0f} deg"
             lines.append(
                 f"| {grasp} | {axis} | {per} | {_interval(common, kind)} | {span_text} | {verdict} | {sides} |"

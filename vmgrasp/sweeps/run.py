@@ -13,8 +13,8 @@ from vmgrasp.errors import UnknownNameError
 from vmgrasp.execution import get_protocol
 from vmgrasp.sweeps.plots import pose_chart, size_chart
 from vmgrasp.sweeps.report import write_report
-from vmgrasp.sweeps.runner import TrialRunner, run_sweep
-from vmgrasp.sweeps.table import ResultsTable
+from vmgrasp.sweeps.runner import TrialRunner, check_workers, run_sweep
+from vmgrasp.sweeps.table import ResultsTable, SweepLock
 from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals, size_points
 from vmgrasp.sweeps.trials import SWEEPS, check_grasps, params_trials, pose_series, size_trials
 
@@ -54,11 +54,14 @@ def sweep(
 
     Raises:
         UnknownNameError: unknown sweep, grasp type or protocol.
-        SweepError: the folder holds a table of another protocol or seed.
+        SweepError: the folder holds a table of another protocol or seed, or another
+            sweep is writing it.
+        ParameterError: for a worker count out of range.
     """
     if which not in (*SWEEPS, "all"):
         raise UnknownNameError("sweep", which, (*SWEEPS, "all"))
     get_protocol(protocol)
+    check_workers(workers)
     names = check_grasps(tuple(grasp_names) if grasp_names is not None else grasps.names())
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
@@ -69,21 +72,23 @@ def sweep(
     if "params" in kinds:
         fixed += params_trials(names, quick)
     pose_grasps = names if "pose" in kinds else ()
-    table = ResultsTable.open(folder, protocol, seed)
-    runner = TrialRunner(protocol, seed, workers)
-    run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
-    order = [t.trial_id for t in fixed] + [t.trial_id for zero, steps in pose_series(pose_grasps, quick)
-                                           for t in (zero, *steps)]  # fmt: skip
-    table.rewrite_sorted(order)
-    rows = list(table.rows.values())
-    if on_progress is not None:
-        on_progress(len(rows), len(rows))
-    size_png = pose_png = None
-    if any(r["sweep"] == "size" for r in rows):
-        size_png = size_chart(size_points(rows), size_intervals(rows), folder / "size_tolerance.png")
-    if any(r["sweep"] == "pose" for r in rows):
-        intervals = pose_intervals(rows)
-        pose_png = pose_chart(intervals, shared_ranges(intervals), folder / "pose_tolerance.png")
-    versions = f"vmgrasp {__version__}, MuJoCo {mujoco.__version__}, seed {seed}" + (", quick grid" if quick else "")
-    report = write_report(rows, folder / "report.md", protocol=protocol, versions=versions)
+    with SweepLock(folder):
+        table = ResultsTable.open(folder, protocol, seed)
+        runner = TrialRunner(protocol, seed, workers)
+        run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
+        order = [t.trial_id for t in fixed] + [t.trial_id for zero, steps in pose_series(pose_grasps, quick)
+                                               for t in (zero, *steps)]  # fmt: skip
+        table.rewrite_sorted(order)
+        rows = list(table.rows.values())
+        if on_progress is not None:
+            on_progress(len(rows), len(rows))
+        size_png = pose_png = None
+        if any(r["sweep"] == "size" for r in rows):
+            size_png = size_chart(size_points(rows), size_intervals(rows), folder / "size_tolerance.png")
+        if any(r["sweep"] == "pose" for r in rows):
+            intervals = pose_intervals(rows)
+            pose_png = pose_chart(intervals, shared_ranges(intervals), folder / "pose_tolerance.png")
+        versions = f"vmgrasp {__version__}, MuJoCo {mujoco.__version__}, seed {seed}"
+        versions += ", quick grid" if quick else ""
+        report = write_report(rows, folder / "report.md", protocol=protocol, versions=versions)
     return SweepOutputs(table.path, size_png, pose_png, report)

@@ -4,12 +4,14 @@ every finished trial to the results table, resume by skipping what is done."""
 from __future__ import annotations
 
 import dataclasses
+import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import mujoco
 
 from vmgrasp import __version__, grasps
+from vmgrasp.errors import ParameterError
 from vmgrasp.execution import Case, evaluate_many, object_from_template, perturbation
 from vmgrasp.outcome import Outcome
 from vmgrasp.plan_file import Plan
@@ -19,7 +21,27 @@ from vmgrasp.sweeps.table import ResultsTable
 from vmgrasp.sweeps.trials import Trial, pose_series
 
 BATCH = 8
-"""Cases per evaluate_many call (one rollout batch per shared plan)."""
+"""Cases per rollout thread in one evaluate_many call: a batch is BATCH x workers trials,
+appended to the table when it finishes (what an interruption can lose)."""
+
+WORKERS_PER_CORE = 4
+"""At most this many rollout threads per CPU core: more only costs memory (one MjData per
+thread) and makes a batch, and so what an interruption loses, larger."""
+
+
+def check_workers(workers: int) -> int:
+    """Validate a rollout thread count: 1 to WORKERS_PER_CORE x the machine's cores.
+
+    Raises:
+        ParameterError: outside that range.
+    """
+    cores = os.cpu_count() or 1
+    top = WORKERS_PER_CORE * cores
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= top:
+        raise ParameterError(
+            f"workers must be 1 to {top} ({WORKERS_PER_CORE} per core on {cores} cores), got {workers}"
+        )
+    return workers
 
 
 def moved_plan(plan: Plan, delta: Pose) -> Plan:

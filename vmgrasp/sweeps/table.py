@@ -35,7 +35,9 @@ class ResultsTable:
 
     @staticmethod
     def open(folder: Path, protocol: str, seed: int) -> ResultsTable:
-        """Read the finished trials of an earlier run (a torn last line is dropped).
+        """Read the finished trials of an earlier run. A line torn by an interruption is cut
+        off the file (so that the next append starts on a fresh line, however often a run
+        is interrupted).
 
         Raises:
             SweepError: if the table belongs to another protocol or seed, or has other columns.
@@ -43,13 +45,14 @@ class ResultsTable:
         path = folder / "results.csv"
         rows: dict[str, dict[str, str]] = {}
         if path.exists():
+            truncate_torn_tail(path)
             with path.open(newline="") as fh:
                 reader = csv.DictReader(fh)
                 if reader.fieldnames is not None and tuple(reader.fieldnames) != COLUMNS:
                     raise SweepError(f"{path} has other columns than this version writes; use another --out")
                 for row in reader:
-                    if None in row.values() or not row.get("mujoco_version"):
-                        continue  # torn line of an interrupted write
+                    if None in row or None in row.values() or not row.get("mujoco_version"):
+                        continue  # a damaged line (an older version glued rows onto a torn one): rerun it
                     if row["protocol"] != protocol or row["seed"] != str(seed):
                         raise SweepError(
                             f"{path} holds a sweep with protocol {row['protocol']} and seed {row['seed']}; "
@@ -80,3 +83,72 @@ class ResultsTable:
         writer.writeheader()
         writer.writerows(rows)
         write_text_atomic(self.path, buffer.getvalue())
+
+
+def truncate_torn_tail(path: Path) -> int:
+    """Cut everything after the last newline of ``path`` (a row whose write was
+    interrupted); return the number of bytes cut."""
+    with path.open("rb+") as fh:
+        size = fh.seek(0, os.SEEK_END)
+        if size == 0:
+            return 0
+        block = min(size, 1 << 16)
+        fh.seek(size - block)
+        tail = fh.read(block)
+        last = tail.rfind(b"\n")
+        keep = size - block + last + 1 if last >= 0 else 0
+        if last < 0 and block < size:  # one line longer than the block: search the whole file
+            fh.seek(0)
+            keep = fh.read().rfind(b"\n") + 1
+        if keep < size:
+            fh.truncate(keep)
+            fh.flush()
+            os.fsync(fh.fileno())
+        return size - keep
+
+
+class SweepLock:
+    """The single-writer lock of a sweep folder: an exclusive ``flock`` on DIR/.lock, which
+    the operating system releases when the holder exits, however it exits. The file names
+    the holder (process id, host, start time) for the refusal message.
+
+    Raises:
+        SweepError: on entry, if another process holds the folder.
+    """
+
+    def __init__(self, folder: Path) -> None:
+        self.path = Path(folder) / ".lock"
+        self._fh = None
+
+    def __enter__(self) -> SweepLock:
+        import fcntl
+        import socket
+        import time
+
+        fh = self.path.open("a+")
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.seek(0)
+            holder = fh.read().strip() or "another process"
+            fh.close()
+            raise SweepError(
+                f"{self.path.parent} is being written by another sweep ({holder}); wait for it to finish "
+                "or use another --out"
+            ) from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"pid {os.getpid()} on {socket.gethostname()}, since {time.strftime('%Y-%m-%d %H:%M:%S')}\n")
+        fh.flush()
+        self._fh = fh
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        import fcntl
+
+        if self._fh is not None:
+            self._fh.seek(0)
+            self._fh.truncate()
+            fcntl.flock(self._fh.fileno(), fcntl.LOCK_UN)
+            self._fh.close()
+            self._fh = None

@@ -16,6 +16,15 @@ class Interval:
 
     lo: float
     hi: float
+    lo_open: bool = False
+    """The grid's lowest value tried still succeeded: the tolerance reaches at least ``lo``."""
+    hi_open: bool = False
+    """The grid's highest value tried still succeeded: the tolerance reaches at least ``hi``."""
+
+    @property
+    def capped(self) -> bool:
+        """Whether an end is the grid's edge (the interval is then a lower bound)."""
+        return self.lo_open or self.hi_open
 
     @property
     def width(self) -> float:
@@ -35,7 +44,7 @@ def contiguous_interval(points: Mapping[float, bool], centre: float) -> Interval
         lo -= 1
     while hi < len(values) - 1 and points[values[hi + 1]]:
         hi += 1
-    return Interval(values[lo], values[hi])
+    return Interval(values[lo], values[hi], lo_open=lo == 0, hi_open=hi == len(values) - 1)
 
 
 def _f(row: Mapping[str, object], key: str) -> float:
@@ -88,7 +97,9 @@ def shared_ranges(
             continue
         lo = max(i.lo for i in items)  # type: ignore[union-attr]
         hi = min(i.hi for i in items)  # type: ignore[union-attr]
-        out[key] = Interval(lo, hi) if lo <= 0.0 <= hi else None
+        lo_open = all(i.lo_open for i in items if i.lo == lo)  # type: ignore[union-attr]
+        hi_open = all(i.hi_open for i in items if i.hi == hi)  # type: ignore[union-attr]
+        out[key] = Interval(lo, hi, lo_open, hi_open) if lo <= 0.0 <= hi else None
     return out
 
 
