@@ -30,7 +30,8 @@ def main(protocol: str, overrides: dict[str, float]) -> None:
         passed += outcome.success
         sizes = ", ".join(f"{k} {v * 100:g} cm" for k, v in template.sizes.items())
         extra = f" pushes {outcome.shakes_passed}/6" if outcome.shakes_passed is not None else ""
-        print(f"{template.kind:<9} {sizes:<45} {outcome.status:<8}{extra} {outcome.reason}")
+        forces = " ".join(f"{f} {n:.1f}" for f, n in outcome.normal_force.items())
+        print(f"{template.kind:<9} {sizes:<45} {outcome.status:<8}{extra} normal force [N]: {forces} {outcome.reason}")
     print(f"{passed}/{len(TEMPLATES)} succeeded under {protocol} in {time.perf_counter() - start:.0f} s")
 
 

@@ -417,28 +417,32 @@ def sweep_command(
     console = Console(stderr=True)
     columns = (TextColumn("sweep {task.description}"), BarColumn(), MofNCompleteColumn(),
                TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), TimeRemainingColumn())  # fmt: skip
-    with Progress(*columns, console=console, transient=False) as progress:
-        task = progress.add_task(which, total=None, rate="")
-        start = [None]
+    progress = Progress(*columns, console=console, transient=False)
+    state: dict = {}
 
-        def update(done: int, total: int) -> None:
-            import time
+    def update(done: int, total: int) -> None:
+        """Progress, shown from the first finished batch on (a refused sweep shows none)."""
+        import time
 
-            now = time.perf_counter()
-            if start[0] is None:
-                start[0] = (now, done)
-            t0, d0 = start[0]
-            rate = f"{(done - d0) / (now - t0):.2f} trials/s" if now > t0 and done > d0 else ""
-            progress.update(task, completed=done, total=total, rate=rate)
+        now = time.perf_counter()
+        if "task" not in state:
+            progress.start()
+            state.update(task=progress.add_task(which, total=None, rate=""), start=(now, done))
+        t0, d0 = state["start"]
+        rate = f"{(done - d0) / (now - t0):.2f} trials/s" if now > t0 and done > d0 else ""
+        progress.update(state["task"], completed=done, total=total, rate=rate)
 
-        try:
-            result = sweep(which, out, grasp_names=tuple(grasp) if grasp else None, protocol=protocol,
-                           workers=workers, quick=quick, seed=seed, on_progress=update)  # fmt: skip
-        except KeyboardInterrupt:
-            console.print(
-                f"interrupted: finished trials are in {out / 'results.csv'}; rerun the same command to resume"
-            )
-            raise typer.Exit(code=130) from None
+    try:
+        result = sweep(which, out, grasp_names=tuple(grasp) if grasp else None, protocol=protocol,
+                       workers=workers, quick=quick, seed=seed, on_progress=update)  # fmt: skip
+    except KeyboardInterrupt:
+        if "task" in state:
+            progress.stop()
+        console.print(f"interrupted: finished trials are in {out / 'results.csv'}; rerun the same command to resume")
+        raise typer.Exit(code=130) from None
+    finally:
+        if "task" in state:
+            progress.stop()
     _print_sweep_summary(result)
 
 

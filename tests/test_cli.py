@@ -57,7 +57,14 @@ def test_plan_sphere_json_with_pose_and_param(tmp_path):
         (["plan", "cylinder", "--orientation", "q:30"], "error: unknown rotation axis 'q'"),
         (["plan", "box", "--thickness", "0.08"], "error: box thickness 0.08 m is outside"),
         (["plan", "sphere", "--rrd", "/nonexistent-dir/x.rrd"], "error: directory /nonexistent-dir does not exist"),
-        (["plan", "cone"], "No such command 'cone'"),
+        (["plan", "cone"], "error: No such command 'cone'"),
+        (["plan", "cylinder", "--diamter", "0.05"], "error: No such option: --diamter (Possible options: --diameter)"),
+        (["plan", "cylinder", "--diameter", "abc"], "error: Invalid value for '--diameter'"),
+        (["plan", "cylinder", "--position", "1e300,0,0"], "error: cylinder position (1e+300, 0.0, 0.0) m is more than"),
+        (["plan", "cylinder", "--param", "k0=0"], "error: the hand never reached the template"),
+        (["plan", "box", "--pregrasp", "face_gap=0.5"], "error: pre-grasp face_gap=0.5 is out of range"),
+        (["plan", "box", "--pregrasp", "gap=1"], "error: unknown LateralPinchPregrasp field 'gap'"),
+        (["plan", "box", "--grasp", "medium_wrap"], "error: grasp type medium_wrap plans for a cylinder, not a box"),
         (
             ["plan", "sphere", "--param", "k_obj=1e5", "--param", "timestep=0.01", "--param", "c_max=0"],
             "error: the planning simulation went unstable",
@@ -70,9 +77,8 @@ def test_bad_input_exits_2_without_writing(tmp_path, args, message):
     r = run(*args, *extra)
     assert r.returncode == 2
     assert message in r.stderr
-    if message.startswith("error:"):
-        assert len(r.stderr.strip().splitlines()) == 1
-    assert not out.exists()
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+    assert not out.exists() and not list(tmp_path.iterdir())
     assert list(tmp_path.iterdir()) == []
 
 
@@ -108,7 +114,13 @@ def test_plan_and_evaluate(tmp_path):
     assert r.returncode == 0, r.stderr
     result = json.loads(r.stdout)
     assert result["object"]["diameter"] == 0.06 and result["protocol"] == "lift"
-    assert result["status"] in ("success", "failure", "invalid", "unstable")
+    # the command passes the object's size and pose on exactly: the library gives the same outcome
+    plan = vmgrasp.load_plan(out)
+    obj = vmgrasp.object_from_template(plan.template, sizes={"diameter": 0.06}, offset=(0, 0.01, 0),
+                                       rotations=(("z", 10.0),))  # fmt: skip
+    direct = vmgrasp.evaluate(plan, obj)
+    assert (result["status"], result["reason"]) == (direct.status, direct.reason)
+    assert result["height_gained"] == pytest.approx(direct.height_gained, abs=1e-12)
 
 
 def test_failed_grasp_exits_0(tmp_path):
@@ -178,3 +190,63 @@ def test_readme_python_example_runs_as_written(tmp_path):
     assert r.returncode == 0, r.stderr
     assert r.stdout.split()[0] == "success"  # a 4.5 cm cylinder 5 mm off is held by the 5 cm plan
     assert (tmp_path / "plan.json").is_file()
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--out", "{tmp}"], "is a folder; give a file name"),
+        (["--out", ""], "is a folder; give a file name"),
+        (["--rrd", "{tmp}"], "is a folder; give a file name"),
+        (["--out", "/proc/version/plan.json"], "/proc/version is not a directory"),
+        (["--rrd", "/proc/plan.rrd"], "error: cannot write to /proc"),
+    ],
+)
+def test_unusable_output_paths_are_refused_before_planning(tmp_path, args, message):
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    r = run("plan", "sphere", *args)
+    assert r.returncode == 2 and message in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+    assert "grasp:" not in r.stdout  # refused before any planning
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"\x89PNG\r\n\x1a\n\x00\x00binary", "not UTF-8 text"),
+        (b"[" * 100000 + b"]" * 100000, "nested too deeply"),
+    ],
+)
+def test_unreadable_plan_files_are_refused(tmp_path, content, message):
+    path = tmp_path / "plan.json"
+    path.write_bytes(content)
+    r = run("evaluate", str(path))
+    assert r.returncode == 2 and message in r.stderr and r.stderr.count("\n") == 1, r.stderr
+
+
+def test_a_plan_whose_grasp_does_not_match_its_template_is_refused(tmp_path):
+    out = tmp_path / "plan.json"
+    assert run("plan", "box", "--out", str(out)).returncode == 0
+    data = json.loads(out.read_text())
+    data["grasp"] = "medium_wrap"
+    out.write_text(json.dumps(data))
+    for command in ("evaluate", "replan"):
+        r = run(command, str(out))
+        assert r.returncode == 2, r.stderr
+        assert "grasp type medium_wrap plans for a cylinder, but the template is a box" in r.stderr
+
+
+def test_concurrent_recordings_to_one_file_stay_whole(tmp_path):
+    """Three plans recording to the same file at once: each writes its own temporary file
+    beside the target and renames it into place, so the survivor is one whole recording."""
+    chunk = pytest.importorskip("rerun.chunk")
+    target = tmp_path / "same.rrd"
+    cmd = [sys.executable, "-m", "vmgrasp", "plan", "box", "--rrd", str(target)]
+    procs = [subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True) for _ in range(3)]
+    for p in procs:
+        _, err = p.communicate(timeout=300)
+        assert p.returncode == 0, err
+    assert [f.name for f in tmp_path.iterdir()] == ["same.rrd"]  # no temporary file left
+    entities = {c.entity_path for c in chunk.RrdReader(str(target)).store().stream()}
+    assert {"/world/template/shape", "/world/terminals", "/world/elements/contractive"} <= entities

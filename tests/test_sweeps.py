@@ -2,6 +2,7 @@ import csv
 
 import pytest
 
+from vmgrasp.outcome import Outcome
 from vmgrasp.sweeps import SweepError, sweep
 from vmgrasp.sweeps import runner as sweep_runner
 from vmgrasp.sweeps import table as sweep_table
@@ -32,14 +33,39 @@ def test_quick_sweep_writes_table_plots_and_report(quick_all):
     assert "Where the simulation differs" in report
 
 
-def test_pose_sweep_stops_at_the_first_failure(quick_all):
-    _, result = quick_all
-    pose = [r for r in _rows(result.results) if r["sweep"] == "pose"]
-    assert pose and {float(r["value"]) for r in pose} >= {0.0}
-    zero_failed = {(r["grasp"], r["axis"]) for r in pose if float(r["value"]) == 0.0 and r["success"] != "1"}
+class _Threshold(sweep_runner.TrialRunner):
+    """Outcomes by rule instead of simulation: a pose trial succeeds while its magnitude is
+    below LIMIT (half of it on the negative side), so where the series must stop is known."""
+
+    LIMIT = {"translation": 0.0125, "rotation": 22.0}
+
+    def run(self, trials):
+        out = []
+        for t in trials:
+            limit = self.LIMIT[t.axis_kind] * (1.0 if t.value >= 0 else 0.5)
+            ok = abs(t.value) < limit
+            out.append((t, Outcome(protocol="lift", status="success" if ok else "failure",
+                                   reason="" if ok else "synthetic")))  # fmt: skip
+        return out
+
+
+def test_pose_sweep_stops_at_the_first_failure(tmp_path, monkeypatch):
+    """Each direction runs in order until its first failure and nothing beyond; the
+    interval is the run of successes around zero."""
+    monkeypatch.setattr("vmgrasp.sweeps.run.TrialRunner", _Threshold)
+    result = sweep("pose", tmp_path, grasp_names=("medium_wrap",), workers=1)
+    pose = _rows(result.results)
+    tried: dict[tuple, set[float]] = {}
     for r in pose:
-        if (r["grasp"], r["axis"]) in zero_failed:
-            assert float(r["value"]) == 0.0  # nothing beyond a failed zero
+        tried.setdefault((float(r["template_size"]), r["axis"]), set()).add(round(float(r["value"]), 6))
+    assert len(tried) == 9  # three cylinders x three axes
+    for (_size, axis), values in tried.items():
+        if axis == "tilt_x":
+            assert values == {0.0, 5.0, 10.0, 15.0, 20.0, 25.0, -5.0, -10.0, -15.0}  # 25 and -15 fail
+        else:
+            assert values == {0.0, 0.005, 0.01, 0.015, -0.005, -0.01}  # 1.5 cm and -1 cm fail
+    report = result.report.read_text()
+    assert "| medium_wrap | x | 3 cm: -0.5 to +1.0 cm; 5 cm: -0.5 to +1.0 cm; 7 cm: -0.5 to +1.0 cm |" in report
 
 
 class _Interrupting(sweep_runner.TrialRunner):
@@ -73,3 +99,72 @@ def test_other_protocol_is_refused(tmp_path):
         "lift" if c == "protocol" else "0" if c == "seed" else "x" for c in sweep_table.COLUMNS) + "\n")  # fmt: skip
     with pytest.raises(SweepError, match="protocol lift"):
         sweep("size", out, grasp_names=("medium_wrap",), quick=True, protocol="shake6")
+
+
+def _torn_appends(monkeypatch, seed):
+    """ResultsTable.append that, at seeded random calls, writes part of its rows and dies
+    (KeyboardInterrupt), as a kill inside a write would leave the file."""
+    import random
+
+    rng = random.Random(seed)
+    original = sweep_table.ResultsTable.append
+
+    def append(self, new_rows):
+        if rng.random() < 0.5:
+            import io
+
+            buffer = io.StringIO()
+            writer = csv.DictWriter(buffer, fieldnames=sweep_table.COLUMNS)
+            if not self.path.exists() or self.path.stat().st_size == 0:
+                writer.writeheader()
+            writer.writerows(new_rows)
+            text = buffer.getvalue()
+            with self.path.open("a", newline="") as fh:
+                fh.write(text[: rng.randrange(1, len(text))])  # cut anywhere, inside the header too
+            raise KeyboardInterrupt
+        original(self, new_rows)
+
+    monkeypatch.setattr(sweep_table.ResultsTable, "append", append)
+
+
+def test_resumable_after_any_number_of_torn_writes(tmp_path, monkeypatch):
+    """Interrupted inside a write, again and again: every resumed run cuts the torn tail,
+    and the finished table equals an uninterrupted one, with no row lost or duplicated."""
+    monkeypatch.setattr(sweep_runner, "BATCH", 1)
+    grasp_names = ("medium_wrap", "lateral_pinch")
+    whole = sweep("size", tmp_path / "whole", grasp_names=grasp_names, quick=True, workers=1)
+    _torn_appends(monkeypatch, seed=3)
+    interruptions = 0
+    while True:
+        try:
+            cut = sweep("size", tmp_path / "cut", grasp_names=grasp_names, quick=True, workers=1)
+            break
+        except KeyboardInterrupt:
+            interruptions += 1
+            assert interruptions < 50
+    assert interruptions >= 3
+    assert cut.results.read_text() == whole.results.read_text()
+
+
+def test_a_second_writer_is_refused_with_the_holder_named(tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "s"
+    out.mkdir()
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import time; from pathlib import Path; from vmgrasp.sweeps.table import SweepLock\n"
+         f"with SweepLock(Path({str(out)!r})):\n    print('held', flush=True); time.sleep(60)"],
+        stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with pytest.raises(SweepError, match=rf"is being written by another sweep \(pid {holder.pid} on .*since"):
+            sweep("size", out, grasp_names=("medium_wrap",), quick=True)
+        r = subprocess.run([sys.executable, "-m", "vmgrasp", "sweep", "size", "--quick", "--out", str(out)],
+                           capture_output=True, text=True, timeout=120)  # fmt: skip
+        assert r.returncode == 2 and r.stderr.count("\n") == 1 and "another sweep" in r.stderr
+    finally:
+        holder.kill()
+        holder.wait()
+    assert not (out / "results.csv").exists()  # the refused runs wrote nothing
