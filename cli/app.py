@@ -58,6 +58,9 @@ OutOpt = Annotated[Path | None, typer.Option("--out", "-o", help="Write the plan
 RrdOpt = Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the plan to this file.")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")]
 EvaluateOpt = Annotated[bool, typer.Option("--evaluate", help="Also execute the plan on the matched object.")]
+ViewOpt = Annotated[
+    bool, typer.Option("--view", help="Open the Rerun viewer on the recording (written to --rrd, or a temporary file).")
+]
 ProtocolOpt = Annotated[str, typer.Option("--protocol", help="Evaluation protocol: lift or shake6.")]
 
 
@@ -175,6 +178,7 @@ def _plan(
     json_: JsonOpt = False,
     evaluate: EvaluateOpt = False,
     protocol: ProtocolOpt = "lift",
+    view: ViewOpt = False,
 ) -> None:
     _check_parent(out, rrd)
     template, grasp_name, overrides, config = _planning_inputs(
@@ -182,16 +186,18 @@ def _plan(
     )
     if evaluate:
         _check_protocol(protocol)
-    _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol)
+    _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol, view)
 
 
 def _run_plan(template, grasp_name, params, overrides, config, out, rrd, as_json, evaluate=False,
-              protocol="lift") -> None:  # fmt: skip
+              protocol="lift", view=False) -> None:  # fmt: skip
     from vmgrasp.cli.summary import plan_summary, render_outcome, render_summary
     from vmgrasp.planning import plan_run
 
     run = plan_run(template, grasp=grasp_name, params=params, overrides=overrides, pregrasp=config)
     result = run.plan
+    if view and rrd is None:
+        rrd = _scratch_recording(f"plan-{template.kind}")
     if rrd is not None:
         from vmgrasp.viz import record_plan  # Rerun is loaded only when recording
 
@@ -208,8 +214,40 @@ def _run_plan(template, grasp_name, params, overrides, config, out, rrd, as_json
         typer.echo(f"plan written to {out}")
     if rrd is not None:
         typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
+    if out is None and rrd is None:
+        typer.echo("nothing written: add --out plan.json to keep the plan, --rrd plan.rrd or --view to watch it")
     if evaluation is not None:
         typer.echo(render_outcome(evaluation))
+    if view:
+        _spawn_viewer(rrd)
+
+
+VIEWER_GRACE = 2.0
+"""[s] a viewer still running after this long counts as started."""
+
+
+def _scratch_recording(name: str) -> Path:
+    """Where ``--view`` writes a recording when no ``--rrd`` is given: a fresh temporary folder."""
+    import tempfile
+
+    return Path(tempfile.mkdtemp(prefix="vmgrasp-")) / f"{name}.rrd"
+
+
+def _spawn_viewer(path: Path) -> None:
+    """Start the Rerun viewer (rerun-sdk's bundled one) on a recording, detached."""
+    import subprocess
+
+    try:
+        viewer = subprocess.Popen([sys.executable, "-m", "rerun", str(path)], stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
+    except OSError as exc:
+        _fail(f"cannot start the Rerun viewer: {exc.strerror or exc}; open {path} with: rerun {path}")
+    try:
+        code = viewer.wait(timeout=VIEWER_GRACE)
+    except subprocess.TimeoutExpired:
+        typer.echo(f"Rerun viewer started on {path}")
+        return
+    typer.echo(f"the Rerun viewer exited at once (code {code}; no display?): open {path} with: rerun {path}", err=True)
 
 
 def _check_protocol(protocol: str) -> None:
@@ -299,6 +337,7 @@ def _evaluate_command(
     friction: Annotated[float, typer.Option(help="Object friction coefficient.")] = 1.0,
     rrd: Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the execution.")] = None,
     json_: JsonOpt = False,
+    view: ViewOpt = False,
     **sizes: float | None,
 ) -> None:
     """Execute a plan open-loop on the simulated physical hand and judge the grasp.
@@ -316,11 +355,15 @@ def _evaluate_command(
     loaded = Plan.load(plan_file)
     grasps.for_plan(loaded.grasp, loaded.template.kind, str(plan_file))
     given = {k: v for k, v in sizes.items() if v is not None}
+    if view and rrd is None:
+        rrd = _scratch_recording("execution")
     result = _evaluate(loaded, given, parse_vector(offset, 3, "--offset"), parse_rotations(rotate or []), protocol,
                        density, friction, rrd)  # fmt: skip
     typer.echo(json.dumps(result, indent=1) if json_ else render_outcome(result))
     if rrd is not None and not json_:
         typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
+    if view:
+        _spawn_viewer(rrd)
 
 
 def _register_evaluate() -> None:

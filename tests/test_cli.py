@@ -1,6 +1,8 @@
 import json
+import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -178,8 +180,6 @@ def test_sweep_bad_input(tmp_path, args, message):
 
 def test_readme_python_example_runs_as_written(tmp_path):
     """The README's Python block, run from the checkout (as a user who cloned it would)."""
-    from pathlib import Path
-
     root = Path(__file__).resolve().parents[1]
     text = (root / "README.md").read_text()
     code = text.split("```python\n")[1].split("```")[0]
@@ -250,3 +250,31 @@ def test_concurrent_recordings_to_one_file_stay_whole(tmp_path):
     assert [f.name for f in tmp_path.iterdir()] == ["same.rrd"]  # no temporary file left
     entities = {c.entity_path for c in chunk.RrdReader(str(target)).store().stream()}
     assert {"/world/template/shape", "/world/terminals", "/world/elements/contractive"} <= entities
+
+
+def test_view_records_to_a_temporary_file_and_starts_the_viewer(tmp_path):
+    """--view without --rrd writes the recording to a fresh temporary folder (never the
+    user's) and starts the viewer; on a machine without a display the viewer exits at
+    once, which is said, and the plan still succeeds."""
+    r = run("plan", "box", "--view", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    line = next(x for x in r.stdout.splitlines() if x.startswith("Rerun recording written to "))
+    path = Path(line.removeprefix("Rerun recording written to ").split(" (open with")[0])
+    assert path.is_file() and path.suffix == ".rrd" and path.parent != tmp_path
+    assert "Rerun viewer started on" in r.stdout or "the Rerun viewer exited at once" in r.stderr
+    assert not list(tmp_path.iterdir())
+    shutil.rmtree(path.parent)
+
+
+def test_a_plan_without_outputs_says_how_to_keep_it(tmp_path):
+    r = run("plan", "box", cwd=tmp_path)
+    assert r.returncode == 0 and "nothing written: add --out plan.json" in r.stdout
+    assert not list(tmp_path.iterdir())
+
+
+def test_help_shows_units_and_defaults():
+    r = run("plan", "cylinder", "--help")
+    text = " ".join(r.stdout.split())  # the help wraps at the terminal's width
+    assert r.returncode == 0
+    assert "Cylinder diameter [m], 0.015 to 0.085. [default: 0.05]" in text
+    assert "Template centre x,y,z [m] in the world." in text

@@ -168,3 +168,30 @@ def test_a_second_writer_is_refused_with_the_holder_named(tmp_path):
         holder.kill()
         holder.wait()
     assert not (out / "results.csv").exists()  # the refused runs wrote nothing
+
+
+def test_killed_sweeps_resume_to_the_same_table(tmp_path):
+    """SIGKILL at seeded random moments (planning, rollouts or a write), three times: the
+    lock dies with the process, each rerun resumes, and the table equals an uninterrupted one."""
+    import random
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    args = ["sweep", "size", "--quick", "--grasp", "medium_wrap", "--grasp", "lateral_pinch", "--workers", "1"]
+    whole = subprocess.run([sys.executable, "-m", "vmgrasp", *args, "--out", str(tmp_path / "whole")],
+                           capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert whole.returncode == 0, whole.stderr
+    rng = random.Random(7)
+    cut = tmp_path / "cut"
+    for _ in range(3):
+        proc = subprocess.Popen([sys.executable, "-m", "vmgrasp", *args, "--out", str(cut)],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+        time.sleep(rng.uniform(1.0, 5.0))
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    final = subprocess.run([sys.executable, "-m", "vmgrasp", *args, "--out", str(cut)],
+                           capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert final.returncode == 0, final.stderr
+    assert (cut / "results.csv").read_text() == (tmp_path / "whole" / "results.csv").read_text()

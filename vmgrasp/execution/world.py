@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from vmgrasp.errors import TemplateError
 from vmgrasp.execution.objects import MeshShape, RealObject
 from vmgrasp.execution.physical_hand import add_servos
 from vmgrasp.hand import FINGERS, ROOT_BODY, place_hand
@@ -200,7 +201,10 @@ def build_world(palm: Pose, obj: RealObject, wrist: dict[str, float] | None = No
         name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05], pos=[0, 0, z_top - FLOOR_DROP],
         default=spec.find_default("support"),
     )  # fmt: skip
-    model = spec.compile()
+    try:
+        model = spec.compile()
+    except ValueError as exc:  # MuJoCo refuses the model (a degenerate mesh, say)
+        raise TemplateError(f"the object cannot be simulated: {str(exc).splitlines()[0]}") from None
     hand_root = model.body(ROOT_BODY).id
     hand_geoms = tuple(g for g in range(model.ngeom) if model.body_rootid[model.geom_bodyid[g]] == hand_root)
     finger_of_body = {}
