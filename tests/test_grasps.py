@@ -142,7 +142,7 @@ def test_replanning_an_unknown_grasp_type_is_refused(plan_of, tmp_path):
     data = json.loads(path.read_text())
     data["grasp"] = "fist"
     path.write_text(json.dumps(data))
-    with pytest.raises(UnknownNameError, match="unknown grasp type 'fist'"):
+    with pytest.raises(vmgrasp.PlanFileError, match="unknown grasp type 'fist'; known: medium_wrap"):
         vmgrasp.replan(vmgrasp.load_plan(path))
 
 

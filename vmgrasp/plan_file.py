@@ -217,7 +217,11 @@ def _schema_problem(data: dict[str, Any]) -> str | None:
     if error is None:
         return None
     where = "/".join(str(p) for p in list(error.absolute_path)[:4]) or "the top level"
-    message = error.message if len(error.message) <= 100 else error.message[:97] + "..."
+    if error.validator in ("maxItems", "minItems", "maxProperties"):
+        bound = "at most" if str(error.validator).startswith("max") else "at least"
+        message = f"{len(error.instance)} entries, {bound} {error.validator_value} allowed"
+    else:
+        message = error.message if len(error.message) <= 100 else error.message[:97] + "..."
     return f"at {where}: {message}"
 
 
