@@ -28,8 +28,13 @@ from vmgrasp.errors import VmgraspError  # noqa: E402
 from vmgrasp.plan_file import Plan  # noqa: E402
 
 EXAMPLES = int(os.environ.get("VMGRASP_FUZZ_EXAMPLES", "40"))
-FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=EXAMPLES <= 100,
-                database=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])  # fmt: skip
+FUZZ = settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    derandomize=EXAMPLES <= 100,
+    database=None,  # no example database written into the checkout
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
 
 VALUES = [
     "", "0", "-1", "0.05", "0.02", "0.07", "0.004", "nan", "inf", "-inf", "1e300", "-1e-300", "abc", "x:30",
