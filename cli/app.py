@@ -31,8 +31,11 @@ plan_app = typer.Typer(help="Plan the closing motion for a template.", no_args_i
 export_app = typer.Typer(
     help="Write the coupled planning model of a template as MJCF.", no_args_is_help=True, rich_markup_mode=None
 )
+objects_app = typer.Typer(help="Everyday objects: the shipped set and your own meshes.", no_args_is_help=True,
+                          rich_markup_mode=None)  # fmt: skip
 app.add_typer(plan_app, name="plan")
 app.add_typer(export_app, name="export-mjcf")
+app.add_typer(objects_app, name="objects")
 
 Position = Annotated[str, typer.Option("--position", help="Template centre x,y,z [m] in the world.")]
 Orientation = Annotated[
@@ -425,6 +428,64 @@ def grasps_command(
     typer.echo("parameter defaults (--param NAME=VALUE): the paper's table, and the project's choices:")
     for key, value in entry.project_params.items():
         typer.echo(f"  {key} = {value:g}: {entry.project_sources.get(key, '')}")
+
+
+ObjectArg = Annotated[
+    str, typer.Argument(help="A shipped object's name (see 'vmgrasp objects list'), a mesh file or a folder of pieces.")
+]
+
+
+@objects_app.command("list")
+def objects_list(json_: JsonOpt = False) -> None:
+    """The shipped objects: name, category, pieces, extents [cm], mass [kg] or density [kg/m^3]."""
+    from vmgrasp import objects
+
+    rows = [objects.describe(objects.load(name)) for name in objects.names()]
+    if json_:
+        typer.echo(json.dumps(rows, indent=1))
+        return
+    for r in rows:
+        ex = " x ".join(f"{v * 100:.1f}" for v in r["extents"])
+        mass = f"{r['mass']:.3f} kg" if r["mass"] is not None else f"{r['density']:g} kg/m^3 (category)"
+        typer.echo(f"{r['name']:<26} {r['category']:<8} {r['pieces']:>3} pieces  {ex:>20} cm  {mass}")
+    typer.echo(f"{len(rows)} objects in {objects.objects_folder()} (licences: LICENSES.md there)")
+
+
+@objects_app.command("fit")
+def objects_fit(
+    name: ObjectArg,
+    template: Annotated[str | None, typer.Option("--template", help="Force the template kind.")] = None,
+    json_: JsonOpt = False,
+) -> None:
+    """Fit a template to an object: the chosen kind, its sizes and pose, and the alternatives with their scores."""
+    from vmgrasp import objects
+    from vmgrasp.objects.fit import fit_template
+
+    obj = objects.load(name)
+    if template is not None and template not in TEMPLATE_KINDS:
+        from vmgrasp.errors import UnknownNameError
+
+        raise UnknownNameError("template kind", template, TEMPLATE_KINDS)
+    fit = fit_template(obj.mesh(), kind=template)
+    rows = [_candidate_dict(c) for c in fit.candidates]
+    if json_:
+        out = {"object": objects.describe(obj), "template": _candidate_dict(fit.best), "alternatives": rows}
+        typer.echo(json.dumps(out, indent=1))
+        return
+    typer.echo(f"{obj.name}: {fit.best.kind} ({_sizes_text(fit.best.sizes)}), score {fit.best.score:.2f}")
+    for c in fit.candidates:
+        flag = "" if c.graspable else "  [outside what the hand can grasp]"
+        typer.echo(f"  {c.kind:<8} score {c.score:.2f}  residual {c.residual * 1000:.1f} mm  "
+                   f"{_sizes_text(c.sizes)}{flag}: {c.reason}")  # fmt: skip
+
+
+def _candidate_dict(c) -> dict:
+    return {"kind": c.kind, "sizes": c.sizes, "position": list(c.pose.position), "quaternion": list(c.pose.quaternion),
+            "score": c.score, "residual": c.residual, "graspable": c.graspable, "reason": c.reason}  # fmt: skip
+
+
+def _sizes_text(sizes: dict[str, float]) -> str:
+    return ", ".join(f"{k} {v * 100:.1f} cm" for k, v in sizes.items())
 
 
 @app.command("sweep")

@@ -78,8 +78,25 @@ def test_mesh_object_is_grasped_like_its_primitive(plan_of, tmp_path):
     plan = plan_of("cylinder", 0.05)
     path = tmp_path / "cylinder.stl"
     trimesh.creation.cylinder(radius=0.025, height=0.15, sections=48).export(path)
-    mesh = RealObject(shape=MeshShape(path=str(path), pose=plan.template.pose))
+    mesh = RealObject(shape=MeshShape(pieces=(str(path),), pose=plan.template.pose))
     outcome = evaluate(plan, mesh)
+    assert outcome.success, outcome.reason
+
+
+def test_a_mesh_of_several_pieces_collides_piece_by_piece(plan_of, tmp_path):
+    """A cylinder in two stacked pieces (as a folder of convex pieces comes) is held like one."""
+    trimesh = pytest.importorskip("trimesh")
+    plan = plan_of("cylinder", 0.05)
+    paths = []
+    for k, z in enumerate((-0.0375, 0.0375)):
+        piece = trimesh.creation.cylinder(radius=0.025, height=0.075, sections=48)
+        piece.apply_translation((0, 0, z))
+        paths.append(tmp_path / f"collision_{k:03d}.obj")
+        piece.export(paths[-1])
+    obj = RealObject(shape=MeshShape(pieces=tuple(map(str, paths)), pose=plan.template.pose))
+    world = build_world(plan.palm_pose, obj, plan.wrist())
+    assert len(world.object_geoms) == 2
+    outcome = evaluate(plan, obj)
     assert outcome.success, outcome.reason
 
 

@@ -9,6 +9,7 @@ rotations in degrees about the template's axes, through its centre.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -23,38 +24,62 @@ from vmgrasp.templates import Template
 
 @dataclass(frozen=True, kw_only=True)
 class MeshShape:
-    """A mesh object loaded with trimesh (its convex hull collides in MuJoCo).
+    """A mesh object: one or several collision pieces (any format trimesh reads), each
+    colliding through its convex hull in MuJoCo, as a folder of convex pieces does.
 
     Attributes:
-        path: mesh file (any format trimesh reads).
+        pieces: the mesh files (a single file, or the pieces of one object).
         scale: uniform scale applied to the vertices.
         pose: pose of the mesh frame in the world.
     """
 
     kind = "mesh"
-    path: str
+    pieces: tuple[str, ...]
     scale: float = 1.0
     pose: Pose = field(default_factory=Pose)
 
-    def vertices_faces(self) -> tuple[np.ndarray, np.ndarray]:
-        """Vertices [m] (scaled, in the mesh frame) and triangle indices of the mesh."""
-        import trimesh
+    def __post_init__(self) -> None:
+        pieces = (self.pieces,) if isinstance(self.pieces, str | Path) else tuple(self.pieces)
+        if not pieces:
+            raise TemplateError("a mesh object needs at least one mesh file")
+        object.__setattr__(self, "pieces", tuple(str(p) for p in pieces))
+        if not (math.isfinite(self.scale) and self.scale > 0):
+            raise TemplateError(f"mesh scale must be a positive number, got {self.scale!r}")
 
-        if not Path(self.path).is_file():
-            raise TemplateError(f"mesh file not found: {self.path}")
-        mesh = trimesh.load(self.path, force="mesh")
-        if mesh.is_empty:
-            raise TemplateError(f"mesh file has no triangles: {self.path}")
-        return np.asarray(mesh.vertices, dtype=float) * self.scale, np.asarray(mesh.faces, dtype=np.int32)
+    def vertices_faces(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Per piece: vertices [m] (scaled, in the mesh frame) and triangle indices.
+
+        Raises:
+            TemplateError: a missing file or one without triangles or finite vertices.
+        """
+        return [_piece_arrays(path, self.scale) for path in self.pieces]
 
     def lowest_z(self) -> float:
         """World z [m] of the mesh's lowest vertex at its pose."""
-        vertices, _ = self.vertices_faces()
+        vertices = np.vstack([v for v, _ in self.vertices_faces()])
         return float(np.min(self.pose.apply(vertices)[:, 2]))
 
     def with_pose(self, pose: Pose) -> MeshShape:
         """The same mesh at another pose."""
         return dataclasses.replace(self, pose=pose)
+
+
+@functools.lru_cache(maxsize=256)
+def _piece_arrays(path: str, scale: float) -> tuple[np.ndarray, np.ndarray]:
+    import trimesh
+
+    if not Path(path).is_file():
+        raise TemplateError(f"mesh file not found: {path}")
+    mesh = trimesh.load(path, force="mesh")
+    if not isinstance(mesh, trimesh.Trimesh) or mesh.is_empty or len(mesh.faces) == 0:
+        raise TemplateError(f"mesh file has no triangles: {path}")
+    vertices = np.asarray(mesh.vertices, dtype=float) * scale
+    if not np.all(np.isfinite(vertices)):
+        raise TemplateError(f"mesh file has non-finite vertices: {path}")
+    vertices.setflags(write=False)
+    faces = np.asarray(mesh.faces, dtype=np.int32)
+    faces.setflags(write=False)
+    return vertices, faces
 
 
 @dataclass(frozen=True, kw_only=True)

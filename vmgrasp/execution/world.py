@@ -156,10 +156,14 @@ def _add_object(spec: mujoco.MjSpec, obj: RealObject) -> None:
     geom.friction = [obj.friction, 0.005, 0.0001]
     shape = obj.shape
     if isinstance(shape, MeshShape):
-        vertices, faces = shape.vertices_faces()
-        spec.add_mesh(name="object_mesh", uservert=vertices.reshape(-1), userface=faces.reshape(-1))
-        geom.type = mujoco.mjtGeom.mjGEOM_MESH
-        geom.meshname = "object_mesh"
+        for k, (vertices, faces) in enumerate(shape.vertices_faces()):
+            if k:  # one geom per piece, alike but for the mesh
+                geom = body.add_geom(name=f"object_geom{k}", default=spec.find_default("object"))
+                geom.density = obj.density
+                geom.friction = [obj.friction, 0.005, 0.0001]
+            spec.add_mesh(name=f"object_mesh{k}", uservert=vertices.reshape(-1), userface=faces.reshape(-1))
+            geom.type = mujoco.mjtGeom.mjGEOM_MESH
+            geom.meshname = f"object_mesh{k}"
     else:
         kind, size = shape.geom()
         geom.type = GEOM_TYPES[kind]

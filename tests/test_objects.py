@@ -1,0 +1,122 @@
+"""The everyday-object set as package data, and user meshes loaded the same way."""
+
+import csv
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from vmgrasp import objects
+from vmgrasp.errors import TemplateError, UnknownNameError
+from vmgrasp.execution.world import build_world
+from vmgrasp.poses import Pose
+
+trimesh = pytest.importorskip("trimesh")
+
+
+def test_the_shipped_set_is_complete_with_its_licences():
+    folder = objects.objects_folder()
+    assert (folder / "LICENSES.md").is_file() and (folder / "README.md").is_file()
+    assert "Apache License" in (folder / "LICENSES.md").read_text()
+    with (folder / "manifest.csv").open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == len(objects.names()) == 77
+    for row in rows:
+        obj = objects.load(row["name"])
+        assert len(obj.pieces) == int(row["n_pieces"]) and obj.category == row["category"]
+        assert obj.licence and obj.source == row["source_repo"]
+
+
+def test_a_shipped_object_loads_with_its_mass_and_extents():
+    bottle = objects.load("ycb_mustard_bottle")
+    assert bottle.category == "bottle" and bottle.mass == pytest.approx(0.603) and len(bottle.pieces) == 4
+    np.testing.assert_allclose(bottle.extents, (0.096962, 0.05849, 0.190542), atol=1e-5)
+    hull_volume = sum(m.convex_hull.volume for m in bottle.meshes())
+    assert bottle.density * hull_volume == pytest.approx(0.603)  # MuJoCo collides and weighs the hulls
+    assert objects.load("cdb_apple").mass is None and objects.load("cdb_apple").density == 900.0  # fruit
+
+
+def test_a_user_mesh_file_and_a_folder_of_pieces_load_alike(tmp_path):
+    box = trimesh.creation.box(extents=(0.06, 0.04, 0.1))
+    single = tmp_path / "brick.stl"
+    box.export(single)
+    folder = tmp_path / "two_bricks"
+    folder.mkdir()
+    for k, dz in enumerate((0.0, 0.1)):
+        piece = box.copy()
+        piece.apply_translation((0, 0, dz))
+        piece.export(folder / f"collision_{k:03d}.obj")
+    one, two = objects.load(single), objects.load(folder)
+    assert (one.name, len(one.pieces)) == ("brick", 1) and (two.name, len(two.pieces)) == ("two_bricks", 2)
+    np.testing.assert_allclose(one.extents, (0.06, 0.04, 0.1), atol=1e-9)
+    np.testing.assert_allclose(two.extents, (0.06, 0.04, 0.2), atol=1e-9)
+    assert one.density == objects.catalog.DEFAULT_DENSITY
+
+
+def test_a_shipped_object_goes_into_the_physical_world_piece_by_piece():
+    mug = objects.load("ycb_mug")
+    real = mug.real_object(Pose((0.0, 0.0, 0.0)))
+    assert real.shape.lowest_z() == pytest.approx(0.0, abs=1e-6)  # resting on the table as shipped
+    world = build_world(Pose((-0.2, 0.0, 0.1)), real)
+    assert len(world.object_geoms) == len(mug.pieces)
+    mass = world.model.body_mass[world.object_body]
+    assert mass == pytest.approx(mug.mass, rel=0.05)  # MuJoCo's hull volumes against trimesh's
+
+
+def _write(path, text):
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda p: p / "missing.obj", "no mesh file or folder at"),
+        (lambda p: (p / "empty").mkdir() or p / "empty", "holds no mesh files"),
+        (lambda p: _write(p / "x.obj", ""), "x.obj"),
+        (lambda p: _write(p / "nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n"), "nan.obj"),
+    ],
+)
+def test_bad_meshes_are_refused_in_one_line(tmp_path, make, message):
+    path = make(tmp_path)
+    with pytest.raises(TemplateError, match=message) as info:
+        objects.load(path).meshes()
+    assert "\n" not in str(info.value)
+
+
+def test_a_three_metre_object_is_refused(tmp_path):
+    path = tmp_path / "beam.stl"
+    trimesh.creation.box(extents=(3.0, 0.05, 0.05)).export(path)
+    with pytest.raises(TemplateError, match="is 3.00 m long: not a hand-held object"):
+        objects.load(path).meshes()
+
+
+def test_unknown_object_names_list_the_shipped_ones():
+    with pytest.raises(UnknownNameError, match="unknown object 'ycb_teapot'; known: cdb_airplane"):
+        objects.load("ycb_teapot")
+
+
+def test_objects_list_command():
+    r = subprocess.run([sys.executable, "-m", "vmgrasp", "objects", "list"], capture_output=True, text=True,
+                       timeout=300)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "ycb_mustard_bottle" in r.stdout and "77 objects in" in r.stdout
+
+
+def test_objects_fit_command_json(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "vmgrasp", "objects", "fit", "ycb_tomato_soup_can", "--json"],
+                       capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    import json
+
+    out = json.loads(r.stdout)
+    assert out["template"]["kind"] == "cylinder" and out["template"]["graspable"]
+    assert out["template"]["sizes"]["diameter"] == pytest.approx(0.066, abs=0.002)
+    assert [c["kind"] for c in out["alternatives"]][0] == "cylinder" and len(out["alternatives"]) == 3
+    for args, message in ((["nope"], "unknown object 'nope'"), (["ycb_mug", "--template", "cone"],
+                                                                "unknown template kind 'cone'")):  # fmt: skip
+        r = subprocess.run([sys.executable, "-m", "vmgrasp", "objects", "fit", *args], capture_output=True,
+                           text=True, timeout=300, cwd=tmp_path)  # fmt: skip
+        assert r.returncode == 2 and r.stderr.startswith(f"error: {message}") and r.stderr.count("\n") == 1
+    assert not list(tmp_path.iterdir())
