@@ -479,6 +479,43 @@ def objects_fit(
                    f"{_sizes_text(c.sizes)}{flag}: {c.reason}")  # fmt: skip
 
 
+@objects_app.command("grasp")
+def objects_grasp(
+    name: ObjectArg,
+    template: Annotated[str | None, typer.Option("--template", help="Force the template kind.")] = None,
+    protocol: ProtocolOpt = "lift",
+    rrd: Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the execution.")] = None,
+    json_: JsonOpt = False,
+) -> None:
+    """Fit a template to an object, plan for it, execute the plan on the object's mesh and judge it.
+
+    The object rests on a table as shipped. The exit code is 0 whatever the outcome.
+    """
+    from vmgrasp import objects
+    from vmgrasp.sweeps.object_grasp import grasp_object_traced
+
+    _check_protocol(protocol)
+    _check_parent(rrd)
+    if template is not None and template not in TEMPLATE_KINDS:
+        from vmgrasp.errors import UnknownNameError
+
+        raise UnknownNameError("template kind", template, TEMPLATE_KINDS)
+    result, trace = grasp_object_traced(objects.load(name), kind=template, protocol=protocol, trace=rrd is not None)
+    if rrd is not None and trace is not None:
+        from vmgrasp.viz import record_execution
+
+        record_execution(trace, rrd)
+    if json_:
+        typer.echo(json.dumps(result.to_dict(), indent=1))
+        return
+    t = result.template
+    typer.echo(f"{result.name}: {t.kind} ({_sizes_text(t.sizes)}), fit score {t.score:.2f}")
+    o = result.outcome
+    typer.echo(f"{o.protocol}: {o.status.upper()}" + (f" ({o.reason})" if o.reason else ""))
+    if rrd is not None and trace is not None:
+        typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
+
+
 def _candidate_dict(c) -> dict:
     return {"kind": c.kind, "sizes": c.sizes, "position": list(c.pose.position), "quaternion": list(c.pose.quaternion),
             "score": c.score, "residual": c.residual, "graspable": c.graspable, "reason": c.reason}  # fmt: skip

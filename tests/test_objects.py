@@ -120,3 +120,54 @@ def test_objects_fit_command_json(tmp_path):
                            text=True, timeout=300, cwd=tmp_path)  # fmt: skip
         assert r.returncode == 2 and r.stderr.startswith(f"error: {message}") and r.stderr.count("\n") == 1
     assert not list(tmp_path.iterdir())
+
+
+def test_a_shipped_object_is_grasped_end_to_end():
+    """Fitted (a 6.5 cm cylinder), planned for, executed on its 7-piece mesh, lifted."""
+    import vmgrasp
+
+    result = vmgrasp.grasp_object("ycb_tomato_soup_can")
+    assert result.template.kind == "cylinder" and result.plan is not None
+    assert result.success, result.outcome.reason
+    assert result.to_dict()["template"]["kind"] == "cylinder" and result.to_dict()["success"] is True
+
+
+def test_user_meshes_are_grasped_like_shipped_ones(tmp_path):
+    """A can-like cylinder as one STL file and as a folder of two stacked pieces."""
+    import vmgrasp
+
+    can = trimesh.creation.cylinder(radius=0.03, height=0.11, sections=48)
+    can.apply_translation((0, 0, 0.055))  # resting on the table at z = 0
+    single = tmp_path / "can.stl"
+    can.export(single)
+    folder = tmp_path / "can_in_pieces"
+    folder.mkdir()
+    for k, z in enumerate((0.0275, 0.0825)):
+        piece = trimesh.creation.cylinder(radius=0.03, height=0.055, sections=48)
+        piece.apply_translation((0, 0, z))
+        piece.export(folder / f"collision_{k:03d}.obj")
+    for path in (single, folder):
+        result = vmgrasp.grasp_object(path)
+        assert result.template.kind == "cylinder"
+        assert result.template.sizes["diameter"] == pytest.approx(0.06, abs=0.0015)
+        assert result.success, (path, result.outcome.reason)
+
+
+def test_an_object_too_large_for_the_hand_is_judged_not_refused():
+    import vmgrasp
+
+    result = vmgrasp.grasp_object("ycb_mini_soccer_ball")  # a 12.6 cm ball; the sphere template stops at 12 cm
+    assert result.outcome.status == "failure" and result.plan is None
+    assert "outside what the hand can grasp: diameter" in result.outcome.reason
+
+
+def test_objects_grasp_command_prints_one_json_object(tmp_path):
+    import json
+
+    r = subprocess.run([sys.executable, "-m", "vmgrasp", "objects", "grasp", "ycb_tomato_soup_can", "--json"],
+                       capture_output=True, text=True, timeout=300, cwd=tmp_path)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert {"success", "status", "reason", "template"} <= set(out) and out["success"] is True
+    assert out["template"]["kind"] == "cylinder"
+    assert not list(tmp_path.iterdir())

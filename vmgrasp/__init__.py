@@ -49,6 +49,7 @@ _EXPORTS = {
     "MeshShape": "vmgrasp.execution",
     "RealObject": "vmgrasp.execution",
     "object_from_template": "vmgrasp.execution",
+    "grasp_object": "vmgrasp.sweeps.object_grasp",
 }
 
 __all__ = sorted([*_EXPORTS, "__version__"])
