@@ -15,17 +15,28 @@ import time
 import vmgrasp
 from vmgrasp import objects
 
-t0 = time.perf_counter()
-counts = collections.Counter(); reasons = collections.Counter(); held = []
-for name in objects.names():
-    r = vmgrasp.grasp_object(name)
-    counts[r.outcome.status] += 1
-    key = r.outcome.reason.split(":")[0] if r.outcome.reason else ""
-    if "starts inside" in r.outcome.reason:
-        key = "open hand starts inside " + ("the table" if "support_table" in r.outcome.reason else "the object")
-    reasons[(r.outcome.status, key)] += 1
-    if r.success: held.append(name)
-    print(name, r.template.kind, r.outcome.status, r.outcome.reason[:90], flush=True)
-print("held", len(held), "of", len(objects.names()), dict(counts), f"{time.perf_counter()-t0:.0f} s")
-for k, v in reasons.most_common(): print(v, k)
-print("held:", " ".join(held))
+
+def _cause(outcome) -> str:
+    """The reason without its numbers, for counting."""
+    if "starts inside" in outcome.reason:
+        return "the open hand starts inside " + ("the table" if "support_table" in outcome.reason else "the object")
+    return outcome.reason.split(":")[0].split(" (")[0]
+
+
+def main() -> None:
+    start = time.perf_counter()
+    causes: collections.Counter = collections.Counter()
+    held = []
+    for name in objects.names():
+        result = vmgrasp.grasp_object(name)
+        causes[(result.outcome.status, _cause(result.outcome))] += 1
+        if result.success:
+            held.append(name)
+        print(f"{name:<26} {result.template.kind:<8} {result.outcome.status:<8} {result.outcome.reason[:90]}")
+    print(f"held {len(held)} of {len(objects.names())} in {time.perf_counter() - start:.0f} s: {' '.join(held)}")
+    for (status, cause), n in causes.most_common():
+        print(f"{n:>3} {status}: {cause}")
+
+
+if __name__ == "__main__":
+    main()
