@@ -17,6 +17,26 @@ from typing import Annotated, Any
 import typer
 
 from vmgrasp import grasps
+from vmgrasp.cli.objects_commands import objects_app
+from vmgrasp.cli.options import (
+    EvaluateOpt,
+    GraspOpt,
+    JsonOpt,
+    Orientation,
+    OutOpt,
+    ParamOpt,
+    Position,
+    PregraspFileOpt,
+    PregraspOpt,
+    ProtocolOpt,
+    RrdOpt,
+    ViewOpt,
+    check_parent,
+    check_protocol,
+    scratch_recording,
+    spawn_viewer,
+)
+from vmgrasp.cli.sweep_command import sweep_command
 from vmgrasp.errors import VmgraspError
 from vmgrasp.templates import TEMPLATE_KINDS, Template
 
@@ -31,86 +51,10 @@ plan_app = typer.Typer(help="Plan the closing motion for a template.", no_args_i
 export_app = typer.Typer(
     help="Write the coupled planning model of a template as MJCF.", no_args_is_help=True, rich_markup_mode=None
 )
-objects_app = typer.Typer(help="Everyday objects: the shipped set and your own meshes.", no_args_is_help=True,
-                          rich_markup_mode=None)  # fmt: skip
 app.add_typer(plan_app, name="plan")
 app.add_typer(export_app, name="export-mjcf")
 app.add_typer(objects_app, name="objects")
-
-Position = Annotated[str, typer.Option("--position", help="Template centre x,y,z [m] in the world.")]
-Orientation = Annotated[
-    str,
-    typer.Option("--orientation", help="Template orientation: quaternion w,x,y,z or rotations like 'x:90,z:30' [deg]."),
-]
-ParamOpt = Annotated[
-    list[str] | None, typer.Option("--param", help="Override a planner parameter, NAME=VALUE (repeatable).")
-]
-PregraspOpt = Annotated[
-    list[str] | None,
-    typer.Option(
-        "--pregrasp",
-        help="Override a pre-grasp field, NAME=VALUE, NAME.JOINT=VALUE or NAME=V1,V2 (repeatable; "
-        "'vmgrasp grasps GRASP' lists the fields).",
-    ),
-]
-PregraspFileOpt = Annotated[
-    Path | None, typer.Option("--pregrasp-file", help="TOML file of pre-grasp fields to override.")
-]
-GraspOpt = Annotated[str | None, typer.Option("--grasp", help="Grasp type (default: the template kind's).")]
-OutOpt = Annotated[Path | None, typer.Option("--out", "-o", help="Write the plan (JSON) to this file.")]
-RrdOpt = Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the plan to this file.")]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")]
-EvaluateOpt = Annotated[bool, typer.Option("--evaluate", help="Also execute the plan on the matched object.")]
-ViewOpt = Annotated[
-    bool, typer.Option("--view", help="Open the Rerun viewer on the recording (written to --rrd, or a temporary file).")
-]
-ProtocolOpt = Annotated[str, typer.Option("--protocol", help="Evaluation protocol: lift or shake6.")]
-
-
-def _fail(message: str) -> None:
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(code=2)
-
-
-def _check_parent(*paths: Path | None) -> None:
-    """Refuse output files that cannot be written, before any work: a folder, an empty
-    name, a missing or unwritable folder."""
-    for path in paths:
-        if path is None:
-            continue
-        if str(path) in ("", ".") or path.is_dir():
-            _fail(f"{str(path) or repr('')} is a folder; give a file name")
-        if not path.parent.exists():
-            _fail(f"directory {path.parent} does not exist")
-        if not path.parent.is_dir():
-            _fail(f"{path.parent} is not a directory")
-        _probe_writable(path.parent)
-
-
-def _check_out_folder(folder: Path) -> None:
-    """Refuse an output folder that is a file or cannot be created or written."""
-    if folder.exists() and not folder.is_dir():
-        _fail(f"{folder} exists and is not a folder")
-    existing = folder
-    while not existing.exists():
-        existing = existing.parent
-    if not existing.is_dir():
-        _fail(f"{existing} is not a directory")
-    _probe_writable(existing)
-
-
-def _probe_writable(folder: Path) -> None:
-    """Create and remove a temporary file in ``folder`` (permissions, read-only file systems)."""
-    import os
-    import tempfile
-
-    try:
-        fd, probe = tempfile.mkstemp(prefix=".vmgrasp-probe-", dir=folder)
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        _fail(f"cannot write to {folder}: {exc.strerror}")
-
+app.command("sweep")(sweep_command)
 
 def _template(kind: str, position: str, orientation: str, sizes: dict[str, float]) -> Template:
     from vmgrasp.poses import Pose, parse_orientation, parse_vector
@@ -183,12 +127,12 @@ def _plan(
     protocol: ProtocolOpt = "lift",
     view: ViewOpt = False,
 ) -> None:
-    _check_parent(out, rrd)
+    check_parent(out, rrd)
     template, grasp_name, overrides, config = _planning_inputs(
         kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file
     )
     if evaluate:
-        _check_protocol(protocol)
+        check_protocol(protocol)
     _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol, view)
 
 
@@ -200,7 +144,7 @@ def _run_plan(template, grasp_name, params, overrides, config, out, rrd, as_json
     run = plan_run(template, grasp=grasp_name, params=params, overrides=overrides, pregrasp=config)
     result = run.plan
     if view and rrd is None:
-        rrd = _scratch_recording(f"plan-{template.kind}")
+        rrd = scratch_recording(f"plan-{template.kind}")
     if rrd is not None:
         from vmgrasp.viz import record_plan  # Rerun is loaded only when recording
 
@@ -222,41 +166,7 @@ def _run_plan(template, grasp_name, params, overrides, config, out, rrd, as_json
     if evaluation is not None:
         typer.echo(render_outcome(evaluation))
     if view:
-        _spawn_viewer(rrd)
-
-
-VIEWER_GRACE = 2.0
-"""[s] a viewer still running after this long counts as started."""
-
-
-def _scratch_recording(name: str) -> Path:
-    """Where ``--view`` writes a recording when no ``--rrd`` is given: a fresh temporary folder."""
-    import tempfile
-
-    return Path(tempfile.mkdtemp(prefix="vmgrasp-")) / f"{name}.rrd"
-
-
-def _spawn_viewer(path: Path) -> None:
-    """Start the Rerun viewer (rerun-sdk's bundled one) on a recording, detached."""
-    import subprocess
-
-    try:
-        viewer = subprocess.Popen([sys.executable, "-m", "rerun", str(path)], stdout=subprocess.DEVNULL,
-                                  stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
-    except OSError as exc:
-        _fail(f"cannot start the Rerun viewer: {exc.strerror or exc}; open {path} with: rerun {path}")
-    try:
-        code = viewer.wait(timeout=VIEWER_GRACE)
-    except subprocess.TimeoutExpired:
-        typer.echo(f"Rerun viewer started on {path}")
-        return
-    typer.echo(f"the Rerun viewer exited at once (code {code}; no display?): open {path} with: rerun {path}", err=True)
-
-
-def _check_protocol(protocol: str) -> None:
-    from vmgrasp.execution import get_protocol
-
-    get_protocol(protocol)
+        spawn_viewer(rrd)
 
 
 def _evaluate(plan_obj, sizes, offset, rotations, protocol, density, friction, rrd=None) -> dict:
@@ -291,7 +201,7 @@ def _export(
 ) -> None:
     from vmgrasp.planning import export_mjcf
 
-    _check_parent(out)
+    check_parent(out)
     template, grasp_name, overrides, config = _planning_inputs(
         kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file
     )
@@ -353,20 +263,20 @@ def _evaluate_command(
     from vmgrasp.plan_file import Plan
     from vmgrasp.poses import parse_vector
 
-    _check_protocol(protocol)
-    _check_parent(rrd)
+    check_protocol(protocol)
+    check_parent(rrd)
     loaded = Plan.load(plan_file)
     grasps.for_plan(loaded.grasp, loaded.template.kind, str(plan_file))
     given = {k: v for k, v in sizes.items() if v is not None}
     if view and rrd is None:
-        rrd = _scratch_recording("execution")
+        rrd = scratch_recording("execution")
     result = _evaluate(loaded, given, parse_vector(offset, 3, "--offset"), parse_rotations(rotate or []), protocol,
                        density, friction, rrd)  # fmt: skip
     typer.echo(json.dumps(result, indent=1) if json_ else render_outcome(result))
     if rrd is not None and not json_:
         typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
     if view:
-        _spawn_viewer(rrd)
+        spawn_viewer(rrd)
 
 
 def _register_evaluate() -> None:
@@ -395,7 +305,7 @@ def replan_command(
     """Plan again from a plan file alone: its template, grasp type, parameters and pre-grasp."""
     from vmgrasp.plan_file import Plan
 
-    _check_parent(out, rrd)
+    check_parent(out, rrd)
     loaded = Plan.load(plan_file)
     entry = grasps.for_plan(loaded.grasp, loaded.template.kind, str(plan_file))
     config = None if loaded.pregrasp is None else type(entry.pregrasp).from_dict(loaded.pregrasp)
@@ -428,194 +338,6 @@ def grasps_command(
     typer.echo("parameter defaults (--param NAME=VALUE): the paper's table, and the project's choices:")
     for key, value in entry.project_params.items():
         typer.echo(f"  {key} = {value:g}: {entry.project_sources.get(key, '')}")
-
-
-ObjectArg = Annotated[
-    str, typer.Argument(help="A shipped object's name (see 'vmgrasp objects list'), a mesh file or a folder of pieces.")
-]
-
-
-@objects_app.command("list")
-def objects_list(json_: JsonOpt = False) -> None:
-    """The shipped objects: name, category, pieces, extents [cm], mass [kg] or density [kg/m^3]."""
-    from vmgrasp import objects
-
-    rows = [objects.describe(objects.load(name)) for name in objects.names()]
-    if json_:
-        typer.echo(json.dumps(rows, indent=1))
-        return
-    for r in rows:
-        ex = " x ".join(f"{v * 100:.1f}" for v in r["extents"])
-        mass = f"{r['mass']:.3f} kg" if r["mass"] is not None else f"{r['density']:g} kg/m^3 (category)"
-        typer.echo(f"{r['name']:<26} {r['category']:<8} {r['pieces']:>3} pieces  {ex:>20} cm  {mass}")
-    typer.echo(f"{len(rows)} objects in {objects.objects_folder()} (licences: LICENSES.md there)")
-
-
-@objects_app.command("fit")
-def objects_fit(
-    name: ObjectArg,
-    template: Annotated[str | None, typer.Option("--template", help="Force the template kind.")] = None,
-    json_: JsonOpt = False,
-) -> None:
-    """Fit a template to an object: the chosen kind, its sizes and pose, and the alternatives with their scores."""
-    from vmgrasp import objects
-    from vmgrasp.objects.fit import fit_template
-
-    obj = objects.load(name)
-    if template is not None and template not in TEMPLATE_KINDS:
-        from vmgrasp.errors import UnknownNameError
-
-        raise UnknownNameError("template kind", template, TEMPLATE_KINDS)
-    fit = fit_template(obj.mesh(), kind=template)
-    rows = [_candidate_dict(c) for c in fit.candidates]
-    if json_:
-        out = {"object": objects.describe(obj), "template": _candidate_dict(fit.best), "alternatives": rows}
-        typer.echo(json.dumps(out, indent=1))
-        return
-    typer.echo(f"{obj.name}: {fit.best.kind} ({_sizes_text(fit.best.sizes)}), score {fit.best.score:.2f}")
-    for c in fit.candidates:
-        flag = "" if c.graspable else "  [outside what the hand can grasp]"
-        typer.echo(f"  {c.kind:<8} score {c.score:.2f}  residual {c.residual * 1000:.1f} mm  "
-                   f"{_sizes_text(c.sizes)}{flag}: {c.reason}")  # fmt: skip
-
-
-@objects_app.command("grasp")
-def objects_grasp(
-    name: ObjectArg,
-    template: Annotated[str | None, typer.Option("--template", help="Force the template kind.")] = None,
-    protocol: ProtocolOpt = "lift",
-    rrd: Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the execution.")] = None,
-    json_: JsonOpt = False,
-) -> None:
-    """Fit a template to an object, plan for it, execute the plan on the object's mesh and judge it.
-
-    The object rests on a table as shipped. The exit code is 0 whatever the outcome.
-    """
-    from vmgrasp import objects
-    from vmgrasp.sweeps.object_grasp import grasp_object_traced
-
-    _check_protocol(protocol)
-    _check_parent(rrd)
-    if template is not None and template not in TEMPLATE_KINDS:
-        from vmgrasp.errors import UnknownNameError
-
-        raise UnknownNameError("template kind", template, TEMPLATE_KINDS)
-    result, trace = grasp_object_traced(objects.load(name), kind=template, protocol=protocol, trace=rrd is not None)
-    if rrd is not None and trace is not None:
-        from vmgrasp.viz import record_execution
-
-        record_execution(trace, rrd)
-    if json_:
-        typer.echo(json.dumps(result.to_dict(), indent=1))
-        return
-    t = result.template
-    typer.echo(f"{result.name}: {t.kind} ({_sizes_text(t.sizes)}), fit score {t.score:.2f}")
-    o = result.outcome
-    typer.echo(f"{o.protocol}: {o.status.upper()}" + (f" ({o.reason})" if o.reason else ""))
-    if rrd is not None and trace is not None:
-        typer.echo(f"Rerun recording written to {rrd} (open with: rerun {rrd})")
-
-
-def _candidate_dict(c) -> dict:
-    return {"kind": c.kind, "sizes": c.sizes, "position": list(c.pose.position), "quaternion": list(c.pose.quaternion),
-            "score": c.score, "residual": c.residual, "graspable": c.graspable, "reason": c.reason}  # fmt: skip
-
-
-def _sizes_text(sizes: dict[str, float]) -> str:
-    return ", ".join(f"{k} {v * 100:.1f} cm" for k, v in sizes.items())
-
-
-@app.command("sweep")
-def sweep_command(
-    which: Annotated[str, typer.Argument(help="size, pose, params or all.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder (results.csv, charts, report.md).")],
-    grasp: Annotated[list[str] | None, typer.Option("--grasp", help="Grasp types to include (repeatable).")] = None,
-    protocol: ProtocolOpt = "lift",
-    workers: Annotated[int, typer.Option(help="Rollout threads.")] = 2,
-    quick: Annotated[bool, typer.Option("--quick", help="A reduced grid, well under a minute.")] = False,
-    seed: Annotated[int, typer.Option(help="Seed of the size sweep's placement jitter.")] = 0,
-) -> None:
-    """Robustness sweeps: object size, pose errors and parameter changes.
-
-    Results are appended as trials finish; rerunning the same command resumes, skipping
-    what is done. Writes results.csv, size_tolerance.png, pose_tolerance.png, report.md.
-    """
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
-    from vmgrasp.sweeps import sweep
-    from vmgrasp.sweeps.runner import check_workers
-
-    _check_out_folder(out)
-    check_workers(workers)
-    console = Console(stderr=True)
-    columns = (TextColumn("sweep {task.description}"), BarColumn(), MofNCompleteColumn(),
-               TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), TimeRemainingColumn())  # fmt: skip
-    progress = Progress(*columns, console=console, transient=False)
-    state: dict = {}
-
-    def update(done: int, total: int) -> None:
-        """Progress, shown from the first finished batch on (a refused sweep shows none)."""
-        import time
-
-        now = time.perf_counter()
-        if "task" not in state:
-            progress.start()
-            state.update(task=progress.add_task(which, total=None, rate=""), start=(now, done))
-        t0, d0 = state["start"]
-        rate = f"{(done - d0) / (now - t0):.2f} trials/s" if now > t0 and done > d0 else ""
-        progress.update(state["task"], completed=done, total=total, rate=rate)
-
-    try:
-        result = sweep(which, out, grasp_names=tuple(grasp) if grasp else None, protocol=protocol,
-                       workers=workers, quick=quick, seed=seed, on_progress=update)  # fmt: skip
-    except KeyboardInterrupt:
-        if "task" in state:
-            progress.stop()
-        console.print(f"interrupted: finished trials are in {out / 'results.csv'}; rerun the same command to resume")
-        raise typer.Exit(code=130) from None
-    finally:
-        if "task" in state:
-            progress.stop()
-    _print_sweep_summary(result)
-
-
-def _print_sweep_summary(result) -> None:
-    import csv
-
-    from rich.console import Console
-    from rich.table import Table
-
-    from vmgrasp import grasps
-    from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals
-
-    rows = list(csv.DictReader(result.results.open()))
-    table = Table(title="tolerance")
-    for col in ("grasp", "case", "interval"):
-        table.add_column(col)
-    for (grasp, t), interval in size_intervals(rows).items():
-        text = "none" if interval is None else f"{interval.lo * 100:g}-{interval.hi * 100:g} cm"
-        table.add_row(grasp, f"size, template {t * 100:g} cm", text)
-    for (grasp, axis), interval in shared_ranges(pose_intervals(rows)).items():
-        kind = grasps.get(grasp).sweep.axis(axis).kind
-        scale, unit = (1.0, "deg") if kind == "rotation" else (100.0, "cm")
-        text = "none" if interval is None else f"{interval.lo * scale:+g} to {interval.hi * scale:+g} {unit}"
-        table.add_row(grasp, f"pose {axis}, shared", text)
-    failed = sum(1 for r in rows if r["sweep"] == "params" and r["success"] != "1")
-    if any(r["sweep"] == "params" for r in rows):
-        table.add_row("all", "params failures", str(failed))
-    Console().print(table)
-    typer.echo(f"results: {result.results}\nreport: {result.report}")
-    for chart in (result.size_chart, result.pose_chart):
-        if chart is not None:
-            typer.echo(f"chart: {chart}")
 
 
 def main() -> None:

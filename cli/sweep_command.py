@@ -1,0 +1,102 @@
+"""``vmgrasp sweep``: the robustness sweeps, with progress, resumable."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from vmgrasp.cli.options import ProtocolOpt, check_out_folder
+
+
+def sweep_command(
+    which: Annotated[str, typer.Argument(help="size, pose, params or all.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder (results.csv, charts, report.md).")],
+    grasp: Annotated[list[str] | None, typer.Option("--grasp", help="Grasp types to include (repeatable).")] = None,
+    protocol: ProtocolOpt = "lift",
+    workers: Annotated[int, typer.Option(help="Rollout threads.")] = 2,
+    quick: Annotated[bool, typer.Option("--quick", help="A reduced grid, well under a minute.")] = False,
+    seed: Annotated[int, typer.Option(help="Seed of the size sweep's placement jitter.")] = 0,
+) -> None:
+    """Robustness sweeps: object size, pose errors and parameter changes.
+
+    Results are appended as trials finish; rerunning the same command resumes, skipping
+    what is done. Writes results.csv, size_tolerance.png, pose_tolerance.png, report.md.
+    """
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from vmgrasp.sweeps import sweep
+    from vmgrasp.sweeps.runner import check_workers
+
+    check_out_folder(out)
+    check_workers(workers)
+    console = Console(stderr=True)
+    columns = (TextColumn("sweep {task.description}"), BarColumn(), MofNCompleteColumn(),
+               TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), TimeRemainingColumn())  # fmt: skip
+    progress = Progress(*columns, console=console, transient=False)
+    state: dict = {}
+
+    def update(done: int, total: int) -> None:
+        """Progress, shown from the first finished batch on (a refused sweep shows none)."""
+        import time
+
+        now = time.perf_counter()
+        if "task" not in state:
+            progress.start()
+            state.update(task=progress.add_task(which, total=None, rate=""), start=(now, done))
+        t0, d0 = state["start"]
+        rate = f"{(done - d0) / (now - t0):.2f} trials/s" if now > t0 and done > d0 else ""
+        progress.update(state["task"], completed=done, total=total, rate=rate)
+
+    try:
+        result = sweep(which, out, grasp_names=tuple(grasp) if grasp else None, protocol=protocol,
+                       workers=workers, quick=quick, seed=seed, on_progress=update)  # fmt: skip
+    except KeyboardInterrupt:
+        if "task" in state:
+            progress.stop()
+        console.print(f"interrupted: finished trials are in {out / 'results.csv'}; rerun the same command to resume")
+        raise typer.Exit(code=130) from None
+    finally:
+        if "task" in state:
+            progress.stop()
+    _print_sweep_summary(result)
+
+
+def _print_sweep_summary(result) -> None:
+    import csv
+
+    from rich.console import Console
+    from rich.table import Table
+
+    from vmgrasp import grasps
+    from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals
+
+    rows = list(csv.DictReader(result.results.open()))
+    table = Table(title="tolerance")
+    for col in ("grasp", "case", "interval"):
+        table.add_column(col)
+    for (grasp, t), interval in size_intervals(rows).items():
+        text = "none" if interval is None else f"{interval.lo * 100:g}-{interval.hi * 100:g} cm"
+        table.add_row(grasp, f"size, template {t * 100:g} cm", text)
+    for (grasp, axis), interval in shared_ranges(pose_intervals(rows)).items():
+        kind = grasps.get(grasp).sweep.axis(axis).kind
+        scale, unit = (1.0, "deg") if kind == "rotation" else (100.0, "cm")
+        text = "none" if interval is None else f"{interval.lo * scale:+g} to {interval.hi * scale:+g} {unit}"
+        table.add_row(grasp, f"pose {axis}, shared", text)
+    failed = sum(1 for r in rows if r["sweep"] == "params" and r["success"] != "1")
+    if any(r["sweep"] == "params" for r in rows):
+        table.add_row("all", "params failures", str(failed))
+    Console().print(table)
+    typer.echo(f"results: {result.results}\nreport: {result.report}")
+    for chart in (result.size_chart, result.pose_chart):
+        if chart is not None:
+            typer.echo(f"chart: {chart}")
