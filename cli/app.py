@@ -304,11 +304,11 @@ def replan_command(
 ) -> None:
     """Plan again from a plan file alone: its template, grasp type, parameters and pre-grasp."""
     from vmgrasp.plan_file import Plan
+    from vmgrasp.planning.planner import recorded_inputs
 
     check_parent(out, rrd)
     loaded = Plan.load(plan_file)
-    entry = grasps.for_plan(loaded.grasp, loaded.template.kind, str(plan_file))
-    config = None if loaded.pregrasp is None else type(entry.pregrasp).from_dict(loaded.pregrasp)
+    entry, config = recorded_inputs(loaded, str(plan_file))
     if config is None and not json_:
         typer.echo("note: the file records no pre-grasp (written before it was recorded); using the defaults")
     _run_plan(loaded.template, entry.name, loaded.params, None, config, out, rrd, json_)

@@ -9,7 +9,6 @@ from typing import Annotated
 import typer
 
 from vmgrasp.cli.options import JsonOpt, ProtocolOpt, check_parent, check_protocol
-from vmgrasp.templates import TEMPLATE_KINDS
 
 objects_app = typer.Typer(help="Everyday objects: the shipped set and your own meshes.", no_args_is_help=True,
                           rich_markup_mode=None)  # fmt: skip
@@ -46,10 +45,6 @@ def objects_fit(
     from vmgrasp.objects.fit import fit_template
 
     obj = objects.load(name)
-    if template is not None and template not in TEMPLATE_KINDS:
-        from vmgrasp.errors import UnknownNameError
-
-        raise UnknownNameError("template kind", template, TEMPLATE_KINDS)
     fit = fit_template(obj.mesh(), kind=template)
     rows = [_candidate_dict(c) for c in fit.candidates]
     if json_:
@@ -80,10 +75,6 @@ def objects_grasp(
 
     check_protocol(protocol)
     check_parent(rrd)
-    if template is not None and template not in TEMPLATE_KINDS:
-        from vmgrasp.errors import UnknownNameError
-
-        raise UnknownNameError("template kind", template, TEMPLATE_KINDS)
     result, trace = grasp_object_traced(objects.load(name), kind=template, protocol=protocol, trace=rrd is not None)
     if rrd is not None and trace is not None:
         from vmgrasp.viz import record_execution

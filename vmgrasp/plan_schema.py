@@ -9,14 +9,14 @@ from __future__ import annotations
 
 from typing import Any
 
+from vmgrasp.templates import WORKSPACE  # positions within this distance [m] of the origin on each axis
+
 MAX_DURATION = 130.0
 """[s] longest plan a file may hold (the planner's max_time is at most 120 s)."""
 MAX_SAMPLES = 130_001
 """Most samples a file may hold (130 s at the planner's highest sample rate, 1000 Hz)."""
 MAX_JOINT_ANGLE = 10.0
 """[rad] no joint angle beyond this (the hand's joints span at most about 3.2 rad)."""
-WORKSPACE = 10.0
-"""[m] positions within this distance of the origin on each axis."""
 MAX_FILE_BYTES = 200 * 1024 * 1024
 """A plan file of 130,001 samples takes about 60 MB; larger files are refused unread."""
 

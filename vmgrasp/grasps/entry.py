@@ -8,6 +8,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from vmgrasp.errors import ParameterError, UnknownNameError
 from vmgrasp.grasps.config import PregraspConfig
 from vmgrasp.params import Params
 from vmgrasp.templates import Template
@@ -57,8 +58,6 @@ class SweepConfig:
 
     def axis(self, name: str) -> PoseAxis:
         """The pose axis of that name."""
-        from vmgrasp.errors import UnknownNameError
-
         for a in self.pose_axes:
             if a.name == name:
                 return a
@@ -108,8 +107,6 @@ class GraspType:
             ParameterError, UnknownNameError: for a configuration of another grasp type
                 or invalid fields.
         """
-        from vmgrasp.errors import ParameterError
-
         if value is None:
             return self.pregrasp
         if isinstance(value, PregraspConfig):

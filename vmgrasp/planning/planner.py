@@ -239,6 +239,17 @@ def replan(plan_: Plan, *, backend: str = "native") -> Plan:
         VmgraspError: for a recorded grasp type or pre-grasp this version does not know, or
             a grasp type that does not plan for the recorded template.
     """
-    entry = grasps.for_plan(plan_.grasp, plan_.template.kind)
-    config = None if plan_.pregrasp is None else type(entry.pregrasp).from_dict(plan_.pregrasp)
+    entry, config = recorded_inputs(plan_)
     return plan(plan_.template, grasp=entry.name, params=plan_.params, pregrasp=config, backend=backend)
+
+
+def recorded_inputs(plan_: Plan, source: str = "plan") -> tuple[GraspType, PregraspConfig | None]:
+    """The grasp type a plan records, checked against its template, and its pre-grasp
+    (None for files written before the pre-grasp was recorded).
+
+    Raises:
+        VmgraspError: an unknown grasp type, one that plans for another template kind, or
+            a pre-grasp record this version does not know (``source`` names the file).
+    """
+    entry = grasps.for_plan(plan_.grasp, plan_.template.kind, source)
+    return entry, None if plan_.pregrasp is None else type(entry.pregrasp).from_dict(plan_.pregrasp)
