@@ -85,6 +85,10 @@ def objects_grasp(
         return
     t = result.template
     typer.echo(f"{result.name}: {t.kind} ({_sizes_text(t.sizes)}), fit score {t.score:.2f}")
+    if result.placement is not None:
+        p = result.placement
+        support = "at a table's edge" if p.support is not None else "on a table"
+        typer.echo(f"placement: {p.approach}, {support}, the open hand {p.margin * 1000:+.1f} mm beyond its clearances")
     o = result.outcome
     typer.echo(f"{o.protocol}: {o.status.upper()}" + (f" ({o.reason})" if o.reason else ""))
     if rrd is not None and trace is not None:
@@ -98,3 +102,75 @@ def _candidate_dict(c) -> dict:
 
 def _sizes_text(sizes: dict[str, float]) -> str:
     return ", ".join(f"{k} {v * 100:.1f} cm" for k, v in sizes.items())
+
+
+@objects_app.command("run")
+def objects_run(
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder (results.csv, report.md, pictures).")],
+    workers: Annotated[int, typer.Option(help="Rollout threads.")] = 2,
+    objects_dir: Annotated[
+        Path | None, typer.Option("--objects", help="A folder of your objects (sub-folders of pieces, or mesh files).")
+    ] = None,
+    only: Annotated[list[str] | None, typer.Option("--object", help="Run only this object (repeatable).")] = None,
+    protocol: ProtocolOpt = "lift",
+    jitters: Annotated[int, typer.Option(help="Jittered placements per object, besides the nominal one.")] = 4,
+    seed: Annotated[int, typer.Option(help="Seed of the jittered placements.")] = 0,
+) -> None:
+    """Every object of the set: fit, place, plan, execute at its nominal and jittered
+    placements; held when the majority succeed.
+
+    Trials are appended as they finish; rerunning the same command resumes. Writes
+    results.csv, report.md and contact_sheet.png.
+    """
+    import time
+
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from vmgrasp.cli.options import check_out_folder
+    from vmgrasp.errors import ParameterError
+    from vmgrasp.sweeps.object_run import Jitter, run_objects
+    from vmgrasp.sweeps.runner import check_workers
+
+    check_out_folder(out)
+    check_workers(workers)
+    check_protocol(protocol)
+    if not 0 <= jitters <= 50:
+        raise ParameterError(f"--jitters must be 0 to 50, got {jitters}")
+    console = Console(stderr=True)
+    columns = (TextColumn("objects"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[last]}"),
+               TimeElapsedColumn(), TimeRemainingColumn())  # fmt: skip
+    progress = Progress(*columns, console=console, transient=False)
+    state: dict = {}
+
+    def update(done: int, total: int, name: str) -> None:
+        if "task" not in state:
+            progress.start()
+            state["task"] = progress.add_task("objects", total=total, last="")
+        progress.update(state["task"], completed=done, total=total, last=name)
+
+    start = time.perf_counter()
+    try:
+        result = run_objects(out, objects_dir=objects_dir, only=only, protocol=protocol, workers=workers, seed=seed,
+                             jitter=Jitter(count=jitters), on_progress=update)  # fmt: skip
+    except KeyboardInterrupt:
+        if "task" in state:
+            progress.stop()
+        console.print(f"interrupted: finished objects are in {out / 'results.csv'}; rerun the same command to resume")
+        raise typer.Exit(code=130) from None
+    finally:
+        if "task" in state:
+            progress.stop()
+    from vmgrasp.sweeps.object_report import held_by_object
+
+    per = held_by_object(result.rows)
+    held = sum(e["held"] for e in per.values())
+    typer.echo(f"held {held} of {len(per)} objects ({100 * held / max(1, len(per)):.1f} %) under {protocol}, "
+               f"in {time.perf_counter() - start:.0f} s; report: {result.report}")  # fmt: skip

@@ -189,11 +189,11 @@ def test_reported_normal_forces_are_those_of_the_simulated_state(plan_of):
 
 
 def test_a_simulation_that_warns_is_unstable_and_writes_no_log(plan_of, tmp_path, monkeypatch):
-    """An absurdly dense ball (1e15 kg/m^3) makes MuJoCo warn (huge QACC); the warning is the
+    """An absurdly dense ball (1e18 kg/m^3) makes MuJoCo warn (huge QACC); the warning is the
     reason, only that case is charged with it, and no MUJOCO_LOG.TXT appears."""
     monkeypatch.chdir(tmp_path)
     plan = plan_of("sphere", 0.07)
-    heavy = object_from_template(plan.template, density=1e15)
+    heavy = object_from_template(plan.template, density=1e18)
     bad, good = evaluate_many([Case(plan, heavy), Case(plan, object_from_template(plan.template))])
     assert bad.status == "unstable" and bad.reason.startswith("MuJoCo warned during the simulation: Nan, Inf or huge")
     assert good.success, good.reason

@@ -158,7 +158,7 @@ def test_an_object_too_large_for_the_hand_is_judged_not_refused():
 
     result = vmgrasp.grasp_object("ycb_mini_soccer_ball")  # a 12.6 cm ball; the sphere template stops at 12 cm
     assert result.outcome.status == "failure" and result.plan is None
-    assert "outside what the hand can grasp: diameter" in result.outcome.reason
+    assert "no fitted template is within what the hand can grasp (the best, a sphere: diameter" in result.outcome.reason
 
 
 def test_objects_grasp_command_prints_one_json_object(tmp_path):

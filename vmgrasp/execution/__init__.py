@@ -8,17 +8,21 @@ planner bug cannot hide in the judge.
 
 from __future__ import annotations
 
+from vmgrasp.execution.closure import ClosureMotion, closure_motion
 from vmgrasp.execution.evaluate import Case, ExecutionTrace, evaluate, evaluate_many, evaluate_traced
-from vmgrasp.execution.objects import MeshShape, RealObject, object_from_template, perturbation
+from vmgrasp.execution.objects import MeshShape, RealObject, TableEdge, object_from_template, perturbation
 from vmgrasp.execution.protocols import PROTOCOLS, Protocol, get_protocol
 
 __all__ = [
     "PROTOCOLS",
     "Case",
+    "ClosureMotion",
     "ExecutionTrace",
     "MeshShape",
     "Protocol",
     "RealObject",
+    "TableEdge",
+    "closure_motion",
     "evaluate",
     "evaluate_many",
     "evaluate_traced",

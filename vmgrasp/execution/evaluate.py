@@ -106,17 +106,36 @@ def initial_state(plan: Plan, world: World) -> np.ndarray:
 def start_overlap(plan: Plan, world: World) -> tuple[str, float] | None:
     """(geom name, depth [m]) of the worst overlap of the open hand with the object or its
     support at the start, or None if the hand is clear."""
+    name, dist = start_clearance(world, plan.q[0], 0.01)
+    return (name.replace(" to ", " in "), -dist) if dist < 0 else None
+
+
+def start_clearance(
+    world: World, q0: np.ndarray, reach: float, others: Sequence[int] | None = None
+) -> tuple[str, float]:
+    """The open hand's closest approach to the object or its support at the start.
+
+    Args:
+        world: the world.
+        q0: the 24 joint angles [rad] of the open hand (JOINT_NAMES order).
+        reach: [m] distances beyond this are not resolved (reported as ``reach``).
+        others: the geoms to measure to (default: the object's and the support's).
+
+    Returns:
+        ("<hand geom> to <other geom>", signed distance [m]; negative: overlap depth).
+    """
     model = world.model
     data = mujoco.MjData(model)
-    mujoco.mj_setState(model, data, initial_state(plan, world), _STATE_SPEC)
+    for j, name in enumerate(JOINT_NAMES):
+        data.qpos[model.joint(name).qposadr[0]] = q0[j]
     mujoco.mj_kinematics(model, data)
     fromto = np.zeros(6)
-    worst = None
+    worst = ("", reach)
     for g in world.hand_geoms:
-        for other in world.object_geoms + world.support_geoms:
-            dist = mujoco.mj_geomDistance(model, data, g, other, 0.01, fromto)
-            if dist < 0 and (worst is None or dist < -worst[1]):
-                worst = (f"{model.geom(g).name} in {model.geom(other).name}", -dist)
+        for other in world.object_geoms + world.support_geoms if others is None else others:
+            dist = mujoco.mj_geomDistance(model, data, g, other, reach, fromto)
+            if dist < worst[1]:
+                worst = (f"{model.geom(g).name} to {model.geom(other).name}", float(dist))
     return worst
 
 

@@ -82,6 +82,29 @@ def _piece_arrays(path: str, scale: float) -> tuple[np.ndarray, np.ndarray]:
     return vertices, faces
 
 
+@dataclass(frozen=True)
+class TableEdge:
+    """A table whose straight edge the object's grasped part overhangs: the table top is
+    level with the object's lowest point and covers the half-plane behind the edge.
+
+    Attributes:
+        point: (x, y) [m] a point of the edge line in the world.
+        outward: (x, y) the horizontal direction from the table out over the edge (normalised).
+    """
+
+    point: tuple[float, float]
+    outward: tuple[float, float]
+
+    def __post_init__(self) -> None:
+        point = tuple(float(v) for v in self.point)
+        outward = np.asarray(self.outward, dtype=float)
+        norm = float(np.linalg.norm(outward)) if outward.shape == (2,) else 0.0
+        if len(point) != 2 or not all(map(math.isfinite, point)) or not (math.isfinite(norm) and norm > 1e-9):
+            raise TemplateError(f"a table edge needs a finite (x, y) point and direction: {self.point}, {self.outward}")
+        object.__setattr__(self, "point", point)
+        object.__setattr__(self, "outward", tuple(float(v) for v in outward / norm))
+
+
 @dataclass(frozen=True, kw_only=True)
 class RealObject:
     """An object in the physical world.
@@ -90,17 +113,23 @@ class RealObject:
         shape: a Template (kind, sizes, pose in the world) or a MeshShape.
         density: [kg/m^3]; 400 is a 3D-printed part with sparse infill.
         friction: sliding friction coefficient against the hand's skin.
+        support: what holds it before the grasp: None for the support of its shape kind
+            (vmgrasp.execution.world.SUPPORTS: beads under a sphere, an overhanging
+            platform under a flat box, a table under the rest), or a :class:`TableEdge`.
     """
 
     shape: Template | MeshShape
     density: float = 400.0
     friction: float = 1.0
+    support: TableEdge | None = None
 
     def __post_init__(self) -> None:
         for name in ("density", "friction"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise TemplateError(f"object {name} must be a positive number, got {value!r}")
+        if self.support is not None and not isinstance(self.support, TableEdge):
+            raise TemplateError(f"an object's support is None or a TableEdge, got {self.support!r}")
 
     @property
     def kind(self) -> str:

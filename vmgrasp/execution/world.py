@@ -11,7 +11,8 @@ object; it never imports the planner's mechanisms or force laws.
 * The object: a free body of the given shape, density and friction.
 * The support, as in the paper: a table under an upright cylinder, a stand with four
   beads under a sphere, an elevated platform under a flat box whose grasped part
-  overhangs the platform's edge by OVERHANG. A floor lies FLOOR_DROP below the support,
+  overhangs the platform's edge by OVERHANG; or, when the object names one, a table
+  whose edge its grasped part overhangs (TableEdge). A floor lies FLOOR_DROP below the support,
   so that a dropped object comes to rest.
 """
 
@@ -23,7 +24,7 @@ import mujoco
 import numpy as np
 
 from vmgrasp.errors import TemplateError
-from vmgrasp.execution.objects import MeshShape, RealObject
+from vmgrasp.execution.objects import MeshShape, RealObject, TableEdge
 from vmgrasp.execution.physical_hand import add_servos
 from vmgrasp.hand import FINGERS, ROOT_BODY, place_hand
 from vmgrasp.poses import Pose
@@ -35,6 +36,12 @@ FLOOR_DROP = 0.3
 """Depth [m] of the floor below the support."""
 BEAD_RADIUS = 0.006
 """Radius [m] of the four beads a sphere rests on."""
+
+OBJECT_PRIORITY = 1
+"""Contact priority of the object's geoms: above the hand's and the support's (0), so that
+every contact of the object takes the object's friction (RealObject.friction). Without it
+MuJoCo takes the larger of the two geoms' coefficients, and the hand's skin (1.0) and pads
+(1.2) would hide any object friction below theirs."""
 
 SENSORS = ("obj_rel_pos", "obj_rel_quat", "obj_pos", "obj_linvel")
 """Sensors, in order: object position (3) and orientation (4) in the palm frame, object
@@ -126,7 +133,23 @@ def _table(spec: mujoco.MjSpec, shape, z_top: float) -> None:
     centre = np.asarray(shape.pose.position)
     spec.worldbody.add_geom(
         name="support_table", default=spec.find_default("support"), type=mujoco.mjtGeom.mjGEOM_BOX,
-        size=[0.3, 0.3, 0.02], pos=[centre[0], centre[1], z_top - 0.02],
+        size=[TABLE_HALF, TABLE_HALF, 0.02], pos=[centre[0], centre[1], z_top - 0.02],
+    )  # fmt: skip
+
+
+TABLE_HALF = 0.3
+"""Half side [m] of the table (and of the edge table's top)."""
+
+
+def _edge_table(spec: mujoco.MjSpec, edge: TableEdge, z_top: float) -> None:
+    """A table whose edge passes through ``edge.point``, the table behind it (against ``edge.outward``)."""
+    out = np.asarray(edge.outward)
+    centre = np.asarray(edge.point) - TABLE_HALF * out
+    angle = float(np.arctan2(out[1], out[0]))
+    spec.worldbody.add_geom(
+        name="support_table", default=spec.find_default("support"), type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[TABLE_HALF, TABLE_HALF, 0.02], pos=[centre[0], centre[1], z_top - 0.02],
+        quat=[np.cos(angle / 2), 0.0, 0.0, np.sin(angle / 2)],
     )  # fmt: skip
 
 
@@ -144,6 +167,9 @@ GEOM_TYPES = {
 
 
 def _add_support(spec: mujoco.MjSpec, obj: RealObject, z_top: float) -> None:
+    if obj.support is not None:
+        _edge_table(spec, obj.support, z_top)
+        return
     SUPPORTS.get(obj.kind, _table)(spec, obj.shape, z_top)
 
 
@@ -151,16 +177,19 @@ def _add_object(spec: mujoco.MjSpec, obj: RealObject) -> None:
     pose = obj.pose
     body = spec.worldbody.add_body(name="object", pos=np.asarray(pose.position), quat=np.asarray(pose.quaternion))
     body.add_freejoint(name="object_free")
-    geom = body.add_geom(name="object_geom", default=spec.find_default("object"))
-    geom.density = obj.density
-    geom.friction = [obj.friction, 0.005, 0.0001]
+    def object_geom(name: str) -> mujoco.MjsGeom:
+        geom = body.add_geom(name=name, default=spec.find_default("object"))
+        geom.density = obj.density
+        geom.friction = [obj.friction, 0.005, 0.0001]
+        geom.priority = OBJECT_PRIORITY
+        return geom
+
+    geom = object_geom("object_geom")
     shape = obj.shape
     if isinstance(shape, MeshShape):
         for k, (vertices, faces) in enumerate(shape.vertices_faces()):
             if k:  # one geom per piece, alike but for the mesh
-                geom = body.add_geom(name=f"object_geom{k}", default=spec.find_default("object"))
-                geom.density = obj.density
-                geom.friction = [obj.friction, 0.005, 0.0001]
+                geom = object_geom(f"object_geom{k}")
             spec.add_mesh(name=f"object_mesh{k}", uservert=vertices.reshape(-1), userface=faces.reshape(-1))
             geom.type = mujoco.mjtGeom.mjGEOM_MESH
             geom.meshname = f"object_mesh{k}"

@@ -6,7 +6,7 @@ that nothing here loads vmgrasp.planning).
 
 from __future__ import annotations
 
-from vmgrasp.objects.catalog import EverydayObject, describe, load, names, objects_folder
+from vmgrasp.objects.catalog import EverydayObject, describe, load, load_set, names, objects_folder
 from vmgrasp.objects.fit import TemplateCandidate, TemplateFit, fit_template
 
 __all__ = [
@@ -16,6 +16,7 @@ __all__ = [
     "describe",
     "fit_template",
     "load",
+    "load_set",
     "names",
     "objects_folder",
 ]

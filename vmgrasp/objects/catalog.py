@@ -172,6 +172,27 @@ def load(name_or_path: str | Path) -> EverydayObject:
     raise UnknownNameError("object", text, manifest)
 
 
+def load_set(folder: str | Path) -> list[EverydayObject]:
+    """A user's set of objects: every sub-folder holding mesh files (one object of pieces)
+    and every mesh file directly in ``folder`` (one object each), sorted by name.
+
+    Raises:
+        TemplateError: a path that is not a folder, or a folder with no object in it.
+    """
+    root = Path(folder)
+    if not root.is_dir():
+        raise TemplateError(f"no folder of objects at {folder}")
+    found = []
+    for entry in sorted(root.iterdir()):
+        if entry.is_dir() and any(p.suffix.lower() in MESH_SUFFIXES for p in entry.iterdir()):
+            found.append(load(entry))
+        elif entry.is_file() and entry.suffix.lower() in MESH_SUFFIXES:
+            found.append(load(entry))
+    if not found:
+        raise TemplateError(f"folder {folder} holds no objects (sub-folders of mesh pieces, or mesh files)")
+    return found
+
+
 def _pieces(folder: Path) -> tuple[Path, ...]:
     pieces = tuple(sorted(p for p in folder.iterdir() if p.suffix.lower() in MESH_SUFFIXES and p.is_file()))
     if not pieces:

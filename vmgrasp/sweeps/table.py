@@ -32,9 +32,10 @@ class ResultsTable:
 
     path: Path
     rows: dict[str, dict[str, str]]
+    columns: tuple[str, ...] = COLUMNS
 
     @staticmethod
-    def open(folder: Path, protocol: str, seed: int) -> ResultsTable:
+    def open(folder: Path, protocol: str, seed: int, columns: tuple[str, ...] = COLUMNS) -> ResultsTable:
         """Read the finished trials of an earlier run. A line torn by an interruption is cut
         off the file (so that the next append starts on a fresh line, however often a run
         is interrupted).
@@ -48,7 +49,7 @@ class ResultsTable:
             truncate_torn_tail(path)
             with path.open(newline="") as fh:
                 reader = csv.DictReader(fh)
-                if reader.fieldnames is not None and tuple(reader.fieldnames) != COLUMNS:
+                if reader.fieldnames is not None and tuple(reader.fieldnames) != columns:
                     raise SweepError(f"{path} has other columns than this version writes; use another --out")
                 for row in reader:
                     if None in row or None in row.values() or not row.get("mujoco_version"):
@@ -59,13 +60,13 @@ class ResultsTable:
                             f"use another --out for protocol {protocol}, seed {seed}"
                         )
                     rows[row["trial_id"]] = row
-        return ResultsTable(path, rows)
+        return ResultsTable(path, rows, columns)
 
     def append(self, new_rows: list[dict[str, object]]) -> None:
         """Append finished trials and flush them to disk."""
         fresh = not self.path.exists() or self.path.stat().st_size == 0
         with self.path.open("a", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=COLUMNS)
+            writer = csv.DictWriter(fh, fieldnames=self.columns)
             if fresh:
                 writer.writeheader()
             for row in new_rows:
@@ -79,7 +80,7 @@ class ResultsTable:
         rank = {tid: i for i, tid in enumerate(order)}
         rows = sorted(self.rows.values(), key=lambda r: (rank.get(r["trial_id"], math.inf), r["trial_id"]))
         buffer = io.StringIO()
-        writer = csv.DictWriter(buffer, fieldnames=COLUMNS, lineterminator="\n")
+        writer = csv.DictWriter(buffer, fieldnames=self.columns, lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
         write_text_atomic(self.path, buffer.getvalue())

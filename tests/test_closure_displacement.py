@@ -1,0 +1,37 @@
+"""The closure does not push a supported object away; without its support the early
+thumb of the power sphere does (benchmarks/closure_displacement.py measures the table).
+
+The grasp phase is replayed as the evaluation runs it (vmgrasp.execution.closure_motion:
+the protocol's settle with the hand open, then the plan's commands on the servos; the arm
+held still; no lift), in the world as built or with gravity off and the support and floor
+without contacts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vmgrasp.execution import closure_motion
+from vmgrasp.hand import FINGERS
+
+
+def test_supported_cylinder_stays_in_place_and_the_fingers_arrive_together(plan_of):
+    # measured: 1.16 cm at most (about 1 cm when the fingers close on it, 2.0-2.75 s),
+    # first contacts th 1.28, ff 1.51, lf 1.52, mf 1.80, rf 1.95 s (spread 0.67 s)
+    motion = closure_motion(plan_of("cylinder", 0.05))
+    assert motion.displacement.max() < 0.02  # the judge's slip limit (Limits.drift)
+    assert set(FINGERS) <= set(motion.first_contact)
+    assert motion.spread < 1.0
+
+
+def test_the_support_holds_the_sphere_against_the_early_thumb(plan_of):
+    # measured over the first 3 s of the closure: the thumb touches at 0.47 s, the other
+    # fingers not before 4.6 s; supported 0.02 cm at 2 s, free 5.7 cm (the thumb pushes the
+    # sphere out of the hand)
+    plan = plan_of("sphere", 0.07)
+    supported = closure_motion(plan, supported=True, duration=3.0)
+    free = closure_motion(plan, supported=False, duration=3.0)
+    first = supported.first_contact
+    assert first["th"] < 1.0 and all(first.get(f, np.inf) > 2.0 for f in ("ff", "mf", "rf", "lf"))
+    assert supported.displacement.max() < 0.005
+    assert free.displacement_at(2.0) > supported.displacement_at(2.0) + 0.02

@@ -1,0 +1,113 @@
+"""Grasp placement on a table (vmgrasp.sweeps.placement), the table-edge support and the
+object's friction in the physical world."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+import trimesh
+
+import vmgrasp
+from vmgrasp.errors import TemplateError
+from vmgrasp.execution import RealObject, TableEdge, evaluate
+from vmgrasp.execution.objects import object_from_template
+from vmgrasp.execution.world import TABLE_HALF, build_world
+from vmgrasp.poses import Pose
+
+
+def _export(mesh: trimesh.Trimesh, path) -> str:
+    mesh.export(path)
+    return str(path)
+
+
+def test_a_ball_on_a_table_is_grasped_from_above_and_lifted(tmp_path):
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=0.035)
+    ball.apply_translation((0, 0, 0.035))
+    result = vmgrasp.grasp_object(_export(ball, tmp_path / "ball.stl"))
+    placement = result.placement
+    assert result.template.kind == "sphere" and placement is not None
+    assert placement.approach.startswith("above") and placement.support is None
+    approach = placement.template.pose.rotation[:, 0]  # the palm faces the template's +x
+    assert approach[2] < -math.cos(math.radians(50))  # downwards: the palm is above the ball
+    assert placement.clear
+    assert result.success, result.outcome.reason
+
+
+def test_the_default_side_approach_would_start_inside_the_table(tmp_path):
+    # what placement fixes: the side approach of the sweeps puts the little finger under a
+    # 7 cm ball resting on a table
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=0.035)
+    ball.apply_translation((0, 0, 0.035))
+    obj = vmgrasp.objects.load(_export(ball, tmp_path / "ball.stl"))
+    plan = vmgrasp.plan(vmgrasp.Sphere(diameter=0.07, pose=Pose((0, 0, 0.035))))
+    outcome = evaluate(plan, obj.real_object())
+    assert outcome.status == "invalid" and "support_table" in outcome.reason
+
+
+def test_a_flat_object_is_taken_at_a_tables_edge_and_lifted(tmp_path):
+    box = trimesh.creation.box(extents=(0.06, 0.12, 0.02))
+    box.apply_translation((0, 0, 0.01))
+    result = vmgrasp.grasp_object(_export(box, tmp_path / "tile.stl"))
+    placement = result.placement
+    assert result.template.kind == "box" and placement is not None
+    assert placement.approach == "table edge" and placement.support is not None
+    # the grasped end overhangs the edge by the rule's 4.5 cm
+    template = placement.template
+    y = template.pose.rotation[:, 1]
+    near_end = np.asarray(template.pose.position) - y * template.length / 2
+    edge = np.array([*placement.support.point, template.pose.position[2]])
+    out = np.array([*placement.support.outward, 0.0])
+    assert (edge - near_end) @ -out == pytest.approx(0.045, abs=1e-6)
+    assert result.success, result.outcome.reason
+
+
+def test_an_upright_bottle_is_approached_from_the_side_across_its_thin_direction(tmp_path):
+    # an oval section 8 x 5 cm, 20 cm tall: the palm approaches along the 5 cm direction
+    bottle = trimesh.creation.cylinder(radius=0.5, height=0.2, sections=64)
+    bottle.apply_scale((0.05, 0.08, 1.0))
+    bottle.apply_translation((0, 0, 0.1))
+    result = vmgrasp.grasp_object(_export(bottle, tmp_path / "oval.stl"))
+    placement = result.placement
+    assert result.template.kind == "cylinder" and placement.approach.startswith("side")
+    approach = placement.template.pose.rotation[:, 0]
+    assert abs(approach[0]) > 0.99  # world x is the 5 cm direction
+
+
+def test_table_edge_support_lies_where_asked():
+    edge = TableEdge((0.1, -0.05), (0.0, 2.0))
+    assert edge.outward == (0.0, 1.0)
+    template = vmgrasp.FlatBox(thickness=0.02, pose=Pose((0.1, 0.0, 0.5)))
+    obj = RealObject(shape=object_from_template(template).shape, support=edge)
+    plan = vmgrasp.plan(template)
+    world = build_world(plan.palm_pose, obj, plan.wrist())
+    model, data = world.model, mujoco.MjData(world.model)
+    mujoco.mj_forward(model, data)
+    table = model.geom("support_table").id
+    centre, rot = data.geom_xpos[table], data.geom_xmat[table].reshape(3, 3)
+    half = model.geom_size[table]
+    # its +x face (the outward side) passes through the edge point; the top is the object's lowest point
+    face = centre + rot[:, 0] * half[0]
+    assert rot[:, 0] @ [0, 1, 0] == pytest.approx(1.0)
+    assert face[1] == pytest.approx(-0.05) and half[0] == TABLE_HALF
+    assert centre[2] + half[2] == pytest.approx(0.5 - 0.01)
+
+
+@pytest.mark.parametrize("bad", [((math.nan, 0.0), (1.0, 0.0)), ((0.0, 0.0), (0.0, 0.0)), ((0.0,), (1.0, 0.0))])
+def test_a_malformed_table_edge_is_refused(bad):
+    with pytest.raises(TemplateError, match="table edge"):
+        TableEdge(*bad)
+
+
+def test_the_objects_friction_governs_its_contacts_with_the_hand(plan_of):
+    # the hand's skin is 1.0 and its pads 1.2: without the object's contact priority MuJoCo
+    # would take the larger coefficient and an object friction of 0.3 would not be felt.
+    # Measured: the matched 5 cm cylinder at 0.6 kg is held at friction 1.0 and slips at 0.3.
+    plan = plan_of("cylinder", 0.05)
+    volume = math.pi * 0.025**2 * plan.template.height
+    held = evaluate(plan, object_from_template(plan.template, density=0.6 / volume, friction=1.0))
+    slips = evaluate(plan, object_from_template(plan.template, density=0.6 / volume, friction=0.3))
+    assert held.success, held.reason
+    assert not slips.success and slips.status == "failure"

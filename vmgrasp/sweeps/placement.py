@@ -1,0 +1,335 @@
+"""Grasp placement on an object resting on a table: which template, from which side the
+hand comes, and what supports the object.
+
+A fitted template fixes the object's part the hand holds, but not the hand's side: the
+pre-grasp of every grasp type is fixed in the template's frame, so turning the template
+about its symmetries turns the hand around the object. The rule, the same for every
+object (no per-object table):
+
+1. **Template kind**: the fit's candidates in their ranking, the first whose sizes the
+   hand can grasp (a box too thick for the pinch falls back to its cylinder, say).
+2. **Approach**, tried in a fixed order of preference per kind; the first whose open hand
+   clears the table by ``table_clearance`` and the object by ``object_clearance`` wins:
+
+   * sphere: from above (the palm facing down), then tilted towards the thumb's side in
+     steps, at four headings; then from the side, thumb up;
+   * upright cylinder (axis within ``upright_angle`` of vertical): from the side, thumb
+     up, first across the section's thin direction (the palm on a flattened bottle's
+     wide face), then at the other headings; then the same with the grasp raised along
+     the axis in ``axial_shifts``, so the little finger clears the table;
+   * lying cylinder: from above, then tilted about the axis in steps, with the thumb
+     towards either end;
+   * flat box lying flat: the object at a table's edge, the grasped end overhanging it
+     by ``overhang`` (the index curls under it, as on the sweeps' platform): each of the
+     four ends in turn, the short ends first;
+   * box standing on edge: its top edge, pinched from above, thumb on either face.
+
+   When no approach clears, the one with the most clearance is kept, and the judge says
+   why it is invalid.
+
+The real setup this describes: the object on a table, a flat object pushed to the
+table's edge first (a person slides a phone to the edge to pick it up), the arm free to
+come from any side.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from vmgrasp.errors import PlanningError, TemplateError
+from vmgrasp.execution.evaluate import start_clearance
+from vmgrasp.execution.objects import MeshShape, RealObject, TableEdge
+from vmgrasp.execution.world import build_world
+from vmgrasp.objects import TemplateCandidate, TemplateFit
+from vmgrasp.planning.coupled_model import build_coupled_model
+from vmgrasp.planning.planner import resolve_grasp, resolve_params
+from vmgrasp.poses import Pose
+from vmgrasp.templates import Cylinder, FlatBox, Sphere, Template
+
+UP = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class PlacementRules:
+    """The placement rule's numbers (module docstring).
+
+    Attributes:
+        table_clearance: [m] least gap between the open hand and the table.
+        object_clearance: [m] least gap between the open hand and the object (beyond
+            the planner's own 2 mm from the template).
+        upright_angle: [deg] a cylinder axis (box normal) within this of vertical is upright (lying flat).
+        sphere_tilts: [deg] tilts of a sphere's from-above approach about the fingers' axis, in order.
+        sphere_headings: headings of the fingers around a sphere, evenly spaced.
+        cylinder_tilts: [deg] tilts of a lying cylinder's from-above approach about its axis, in order.
+        cylinder_headings: headings of the side approach around an upright cylinder, evenly spaced.
+        axial_shifts: [m] raises of an upright cylinder's grasp along its axis, in order
+            (at most half the template's height).
+        overhang: [m] how far a flat box's grasped end overhangs the table's edge (the
+            sweeps' platform: vmgrasp.execution.world.OVERHANG).
+    """
+
+    table_clearance: float = 0.002
+    object_clearance: float = 0.003
+    upright_angle: float = 45.0
+    sphere_tilts: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0)
+    sphere_headings: int = 4
+    cylinder_tilts: tuple[float, ...] = (0.0, -20.0, 20.0, -40.0, 40.0, -60.0, 60.0)
+    cylinder_headings: int = 8
+    axial_shifts: tuple[float, ...] = (0.0, 0.01, 0.02, 0.03)
+    overhang: float = 0.045
+
+
+@dataclass(frozen=True)
+class PlanSettings:
+    """What to plan with, per grasp type, instead of the registry's defaults (a tuning
+    candidate; see benchmarks/tune_objects.py).
+
+    Attributes:
+        pregrasp: grasp type -> pre-grasp fields to change.
+        overrides: grasp type -> Params fields to change.
+    """
+
+    pregrasp: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    overrides: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+
+    def pregrasp_for(self, grasp: str) -> Mapping[str, Any] | None:
+        """The pre-grasp changes for one grasp type (None: its default)."""
+        return self.pregrasp.get(grasp) or None
+
+    def overrides_for(self, grasp: str) -> dict[str, float] | None:
+        """The parameter changes for one grasp type (None: its defaults)."""
+        return dict(self.overrides[grasp]) if self.overrides.get(grasp) else None
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Where the hand grasps an object.
+
+    Attributes:
+        candidate: the fit candidate planned for.
+        template: the template in the world, turned to the approach.
+        support: the table's edge for an overhanging flat object, else None (a table).
+        approach: a short label ("above, tilt 15 deg", "side", "table edge", ...).
+        margin: [m] the open hand's least gap to the table or the object beyond the rule's
+            clearances (negative: closer than they allow, or overlapping).
+        closest: which hand geom comes closest, to what.
+        tried: how many approaches were tried.
+    """
+
+    candidate: TemplateCandidate
+    template: Template
+    support: TableEdge | None
+    approach: str
+    margin: float
+    closest: str
+    tried: int
+
+    @property
+    def clear(self) -> bool:
+        """Whether the open hand starts with the rule's clearances."""
+        return self.margin >= 0.0
+
+    def to_dict(self) -> dict:
+        """JSON-ready."""
+        return {
+            "approach": self.approach,
+            "margin": self.margin,
+            "closest": self.closest,
+            "support": "table edge" if self.support is not None else "table",
+            "template": self.template.to_dict(),
+        }
+
+
+def graspable_candidates(fit: TemplateFit, kind: str | None = None) -> list[TemplateCandidate]:
+    """The fit's candidates the hand can grasp, in the fit's ranking (only ``kind`` if given)."""
+    return [c for c in fit.candidates if c.graspable and (kind is None or c.kind == kind)]
+
+
+def _frame(x: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Rotation whose x axis is ``x`` and whose z axis is ``z`` orthogonalised."""
+    x = x / np.linalg.norm(x)
+    z = z - (z @ x) * x
+    z = z / np.linalg.norm(z)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def _turned(template: Template, rot: np.ndarray, position: np.ndarray | None = None, **sizes: float) -> Template:
+    pos = np.asarray(template.pose.position) if position is None else position
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(rot).reshape(-1))
+    pose = Pose(tuple(float(v) for v in pos), tuple(float(v) for v in quat))
+    return type(template)(**{**template.sizes, **sizes}, pose=pose)
+
+
+def _headings(n: int, start: np.ndarray, axis: np.ndarray) -> list[np.ndarray]:
+    """``n`` unit vectors around ``axis``, evenly spaced, from ``start`` (perpendicular to it)."""
+    other = np.cross(axis, start)
+    return [np.cos(a) * start + np.sin(a) * other for a in 2 * np.pi * np.arange(n) / n]
+
+
+def _perpendicular(axis: np.ndarray) -> np.ndarray:
+    ref = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    v = np.cross(axis, ref)
+    return v / np.linalg.norm(v)
+
+
+BAND_MARGIN = 0.005
+"""[m] points this far beyond the held part's ends still count for its section (a mesh's
+vertices often lie exactly on the ends: a can's rims)."""
+
+
+def _thin_direction(points: np.ndarray, centre: np.ndarray, axis: np.ndarray, half: float) -> np.ndarray:
+    """The section's thinnest horizontal direction (perpendicular to ``axis``) over the
+    held band of the object's points (their principal axes in the section plane)."""
+    rel = points - centre
+    band = rel[np.abs(rel @ axis) <= half + BAND_MARGIN]
+    if len(band) < 3:
+        band = rel
+    u = _perpendicular(axis)
+    v = np.cross(axis, u)
+    flat = np.column_stack([band @ u, band @ v])
+    flat = flat - flat.mean(axis=0)
+    _, vecs = np.linalg.eigh(flat.T @ flat)
+    minor = vecs[:, 0]
+    return minor[0] * u + minor[1] * v
+
+
+def approaches(
+    template: Template, points: np.ndarray, rules: PlacementRules
+) -> Iterator[tuple[str, Template, TableEdge | None]]:
+    """The approaches to try for ``template`` (in the world), in the rule's order: (label,
+    turned template, support). ``points`` are the object's vertices in the world [m]."""
+    cos_up = np.cos(np.radians(rules.upright_angle))
+    rot = template.pose.rotation
+    centre = np.asarray(template.pose.position)
+    if isinstance(template, Sphere):
+        for tilt in rules.sphere_tilts:
+            for heading in _headings(rules.sphere_headings, np.array([1.0, 0.0, 0.0]), UP):
+                t = np.radians(tilt)
+                yield f"above, tilt {tilt:g} deg", _turned(template, _frame(-np.cos(t) * UP + np.sin(t) * heading,
+                                                                            heading)), None  # fmt: skip
+        for heading in _headings(rules.sphere_headings, np.array([1.0, 0.0, 0.0]), UP):
+            yield "side", _turned(template, _frame(heading, UP)), None
+    elif isinstance(template, Cylinder):
+        axis = rot[:, 2]
+        if abs(axis @ UP) >= cos_up:
+            axis = axis if axis @ UP > 0 else -axis
+            thin = _thin_direction(points, centre, axis, template.height / 2)
+            for shift in rules.axial_shifts:
+                if shift > template.height / 2:
+                    continue
+                for heading in _headings(rules.cylinder_headings, thin, axis):
+                    yield (f"side, raised {shift * 100:g} cm" if shift else "side",
+                           _turned(template, _frame(heading, axis), centre + shift * axis), None)  # fmt: skip
+        else:
+            for tilt in rules.cylinder_tilts:
+                for sign in (1.0, -1.0):
+                    end = sign * axis
+                    down = -UP - (-UP @ end) * end
+                    down /= np.linalg.norm(down)
+                    t = np.radians(tilt)
+                    x = np.cos(t) * down + np.sin(t) * np.cross(end, down)
+                    yield f"above, tilt {tilt:g} deg", _turned(template, _frame(x, end)), None
+    elif isinstance(template, FlatBox):
+        normal = rot[:, 2]
+        if abs(normal @ UP) >= cos_up:
+            x0 = rot[:, 0] - (rot[:, 0] @ UP) * UP
+            x0 /= np.linalg.norm(x0)
+            # the short ends first (k = 0, 2: the fitted width along the fingers), then the long sides
+            for k in (0, 2, 1, 3):
+                x = _headings(4, x0, UP)[k]
+                sizes = {} if k % 2 == 0 else {"width": template.length, "length": template.width}
+                try:
+                    turned = _turned(template, _frame(x, UP), **sizes)
+                except TemplateError:  # a long side wider than the pinch can span
+                    continue
+                y = turned.pose.rotation[:, 1]
+                edge = centre - y * (turned.length / 2 - rules.overhang)
+                yield "table edge", turned, TableEdge((float(edge[0]), float(edge[1])), (float(-y[0]), float(-y[1])))
+        else:
+            flat = normal - (normal @ UP) * UP
+            flat /= np.linalg.norm(flat)
+            for sign in (1.0, -1.0):
+                z = sign * flat
+                y = -UP
+                yield "top edge", _turned(template, np.column_stack([np.cross(y, z), y, z])), None
+
+
+def _margin(
+    template: Template, real: RealObject, rules: PlacementRules, settings: PlanSettings
+) -> tuple[float, str] | None:
+    """(margin [m], closest pair) of the open hand for ``template``: its least gap to the
+    table minus ``table_clearance`` or to the object minus ``object_clearance``; None when
+    the planner refuses the start (the hand inside the template)."""
+    entry = resolve_grasp(template, None)
+    try:
+        params = resolve_params(entry, None, settings.overrides_for(entry.name))
+        coupled = build_coupled_model(template, entry, params, entry.pregrasp_from(settings.pregrasp_for(entry.name)))
+    except PlanningError:
+        return None
+    world = build_world(coupled.palm, real, coupled.pregrasp.wrist)
+    q0 = coupled.hand_q(coupled.qpos0)[0]
+    worst = (np.inf, "")
+    for geoms, margin in ((world.support_geoms, rules.table_clearance), (world.object_geoms, rules.object_clearance)):
+        name, dist = start_clearance(world, q0, REACH, others=geoms)
+        if dist - margin < worst[0]:
+            worst = (dist - margin, name)
+    return worst
+
+
+REACH = 0.02
+"""[m] gaps beyond this are not resolved (they clear every rule)."""
+
+
+def object_points(real: RealObject) -> np.ndarray:
+    """The object's vertices in the world [m] (a primitive's centre for a template object)."""
+    if isinstance(real.shape, MeshShape):
+        return real.pose.apply(np.vstack([v for v, _ in real.shape.vertices_faces()]))
+    return np.asarray(real.pose.position, dtype=float)[None]
+
+
+def place(
+    fit: TemplateFit,
+    real: RealObject,
+    *,
+    kind: str | None = None,
+    rules: PlacementRules | None = None,
+    settings: PlanSettings | None = None,
+) -> Placement | None:
+    """Choose the template and the approach for an object on a table (module docstring).
+
+    Args:
+        fit: the object's template fit (in the object's own frame).
+        real: the object in the world; its support is the placement's.
+        kind: only this template kind.
+        rules: the rule's numbers.
+        settings: per grasp type, the pre-grasp fields and parameters to plan with.
+
+    Returns:
+        The first placement that clears, or the one with the largest margin if none
+        does; None when no candidate is graspable.
+    """
+    rules = rules or PlacementRules()
+    settings = settings or PlanSettings()
+    points = object_points(real)
+    best: Placement | None = None
+    tried = 0
+    for candidate in graspable_candidates(fit, kind):
+        template = candidate.template()
+        template = template.with_pose(real.pose.compose(template.pose))
+        for label, turned, support in approaches(template, points, rules):
+            tried += 1
+            result = _margin(turned, dataclasses.replace(real, support=support), rules, settings)
+            if result is None:
+                continue
+            if best is None or result[0] > best.margin:
+                best = Placement(candidate, turned, support, label, result[0], result[1], tried)
+            if result[0] >= 0.0:
+                return dataclasses.replace(best, tried=tried)
+    return None if best is None else dataclasses.replace(best, tried=tried)
