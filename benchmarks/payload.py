@@ -13,31 +13,24 @@ and, at the largest held mass, the peak normal force of each finger on the objec
 the peak load of its servos (as a fraction of their force limits) during the lift and
 the hold, read from a traced rerun of that case.
 
-Friction modes. MuJoCo gives a contact the larger of its two geoms' frictions when
-neither geom has priority, and the hand's skin has friction 1.0 (pads 1.2): an object
-friction below that leaves the hand-object contacts unchanged. ``nominal`` runs the
-objects exactly as ``object_from_template(..., friction=mu)`` builds them (only the
-object-support contacts see mu); ``object`` gives the object geom priority in the
-compiled world, so that mu governs the hand-object contacts too. ``--mode both`` (the
-default) runs both. The priority is set by wrapping the world builder inside this
-script only; the package is not changed.
+The objects are built by ``object_from_template(..., friction=mu)``; the physical world
+gives the object's geoms contact priority (``vmgrasp.execution.world.OBJECT_PRIORITY``),
+so mu governs all of the object's contacts, with the hand (skin 1.0, pads 1.2) and with
+its support alike.
 
 It writes a markdown table (with the date, the command, the wall time and the servo
-limits of the physical hand) to ``--out`` and prints the same table. About 3 minutes on
+limits of the physical hand) to ``--out`` and prints the same table. About 2 minutes on
 the 2-core development machine.
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
 import datetime
-import importlib
 import math
 import shlex
 import sys
 import time
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -50,7 +43,6 @@ from vmgrasp.execution.evaluate import Schedule
 from vmgrasp.execution.objects import object_from_template
 from vmgrasp.execution.physical_hand import SERVOS
 from vmgrasp.execution.protocols import get_protocol
-from vmgrasp.execution.world import World
 from vmgrasp.outcome import Outcome
 
 TEMPLATES = (
@@ -62,12 +54,9 @@ TEMPLATES = (
 MASSES = (0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0)
 """[kg] the mass ladder."""
 FRICTIONS = (0.5, 0.7, 1.0)
-MODES = ("nominal", "object")
 FINGERS = ("ff", "mf", "rf", "lf", "th")
 PROTOCOL = "lift"
 DEFAULT_OUT = Path(__file__).parent / "results" / "payload.md"
-_JUDGE = importlib.import_module("vmgrasp.execution.evaluate")
-"""The judge's module (the package re-exports its function ``evaluate`` under the same name)."""
 
 _STATE = mujoco.mjtState.mjSTATE_FULLPHYSICS
 _CONTROL = mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_MOCAP_POS | mujoco.mjtState.mjSTATE_MOCAP_QUAT
@@ -84,36 +73,12 @@ def volume(template: vmgrasp.Template) -> float:
     raise TypeError(f"no volume for {type(template).__name__}")
 
 
-@contextlib.contextmanager
-def friction_mode(mode: str) -> Iterator[None]:
-    """In ``object`` mode, give the object's geoms priority in every world the judge
-    builds, so that the object's friction (not the larger of it and the skin's) governs
-    its contacts. ``nominal`` changes nothing."""
-    if mode == "nominal":
-        yield
-        return
-    original = _JUDGE.build_world
-
-    def build_world(*args, **kwargs) -> World:
-        world = original(*args, **kwargs)
-        for g in world.object_geoms:
-            world.model.geom_priority[g] = 1
-        return world
-
-    _JUDGE.build_world = build_world
-    try:
-        yield
-    finally:
-        _JUDGE.build_world = original
-
-
 @dataclass
 class Row:
-    """One (template, mode, friction) ladder."""
+    """One (template, friction) ladder."""
 
     grasp: str
     label: str
-    mode: str
     friction: float
     outcomes: dict[float, Outcome]
     peak_force: dict[str, float] = field(default_factory=dict)
@@ -145,12 +110,11 @@ def _finger_of_servo(joint: str) -> str | None:
     return prefix if prefix in FINGERS else None
 
 
-def peaks(plan: vmgrasp.Plan, obj, mode: str) -> tuple[dict[str, float], dict[str, float], str]:
+def peaks(plan: vmgrasp.Plan, obj) -> tuple[dict[str, float], dict[str, float], str]:
     """Per finger, the peak total normal force [N] on the object and the peak servo load
     (|actuator force| / force limit, largest over the finger's servos) during the lift and
     the hold, from a traced rerun (50 Hz states); and the traced run's status."""
-    with friction_mode(mode):
-        trace = evaluate_traced(plan, obj, protocol=PROTOCOL)
+    trace = evaluate_traced(plan, obj, protocol=PROTOCOL)
     world = trace.world
     model = world.model
     data = mujoco.MjData(model)
@@ -218,10 +182,10 @@ def failure_kind(outcome: Outcome) -> str:
 
 def table(rows: list[Row]) -> str:
     head = (
-        "| grasp | template | friction mode | friction | largest held [kg] | heavier also held | "
+        "| grasp | template | friction | largest held [kg] | heavier also held | "
         "first dropped [kg]: what happened (reason) | peak normal force at largest held [N] | "
         "peak servo load [x limit] |\n"
-        "|---|---|---|---|---|---|---|---|---|\n"
+        "|---|---|---|---|---|---|---|---|\n"
     )
     lines = []
     for r in rows:
@@ -229,7 +193,7 @@ def table(rows: list[Row]) -> str:
         dropped = "-" if drop is None else f"{drop:g}: {failure_kind(r.outcomes[drop])} ({r.outcomes[drop].reason})"
         heavier = ", ".join(f"{m:g}" for m in r.non_monotonic) or "no"
         lines.append(
-            f"| {r.grasp} | {r.label} | {r.mode} | {r.friction:g} | {_fmt_mass(r.largest)} | {heavier} | {dropped} | "
+            f"| {r.grasp} | {r.label} | {r.friction:g} | {_fmt_mass(r.largest)} | {heavier} | {dropped} | "
             f"{_fmt_fingers(r.peak_force, '.1f')} | {_fmt_fingers(r.peak_load, '.2f')} |"
         )
     return head + "\n".join(lines) + "\n"
@@ -238,10 +202,10 @@ def table(rows: list[Row]) -> str:
 def ladder_table(rows: list[Row]) -> str:
     """Outcome of every rung: S success, F failure, U unstable, I invalid."""
     code = {"success": "S", "failure": "F", "unstable": "U", "invalid": "I"}
-    head = "| template | mode | friction | " + " | ".join(f"{m:g}" for m in MASSES) + " |\n"
-    head += "|---|---|---|" + "---|" * len(MASSES) + "\n"
+    head = "| template | friction | " + " | ".join(f"{m:g}" for m in MASSES) + " |\n"
+    head += "|---|---|" + "---|" * len(MASSES) + "\n"
     lines = [
-        f"| {r.label} | {r.mode} | {r.friction:g} | "
+        f"| {r.label} | {r.friction:g} | "
         + " | ".join(code[r.outcomes[m].status] if m in r.outcomes else "" for m in MASSES)
         + " |"
         for r in rows
@@ -259,7 +223,7 @@ def servo_limits() -> str:
     return "\n".join(lines) + "\n"
 
 
-def run(nthread: int, modes: tuple[str, ...]) -> tuple[list[Row], dict[str, float]]:
+def run(nthread: int) -> tuple[list[Row], dict[str, float]]:
     rows: list[Row] = []
     timings: dict[str, float] = {}
     for grasp, label, template in TEMPLATES:
@@ -272,15 +236,13 @@ def run(nthread: int, modes: tuple[str, ...]) -> tuple[list[Row], dict[str, floa
             for m in MASSES
         }
         keys = list(objects)
-        for mode in modes:
-            with friction_mode(mode):
-                outcomes = evaluate_many([Case(plan, objects[k]) for k in keys], protocol=PROTOCOL, nthread=nthread)
-            by_key = dict(zip(keys, outcomes, strict=True))
-            for mu in FRICTIONS:
-                row = Row(grasp, label, mode, mu, {m: by_key[(mu, m)] for m in MASSES})
-                if row.largest is not None:
-                    row.peak_force, row.peak_load, row.traced_status = peaks(plan, objects[(mu, row.largest)], mode)
-                rows.append(row)
+        outcomes = evaluate_many([Case(plan, objects[k]) for k in keys], protocol=PROTOCOL, nthread=nthread)
+        by_key = dict(zip(keys, outcomes, strict=True))
+        for mu in FRICTIONS:
+            row = Row(grasp, label, mu, {m: by_key[(mu, m)] for m in MASSES})
+            if row.largest is not None:
+                row.peak_force, row.peak_load, row.traced_status = peaks(plan, objects[(mu, row.largest)])
+            rows.append(row)
         timings[label] = time.perf_counter() - start
         print(f"{label}: {timings[label]:.0f} s", file=sys.stderr, flush=True)
     return rows, timings
@@ -302,12 +264,9 @@ def report(rows: list[Row], timings: dict[str, float], wall: float, command: str
         "total per finger on the object, and peak servo load: largest |actuator force| / force limit over each "
         "finger's servos, both over the lift and the hold at the largest held mass (50 Hz states of a traced "
         "rerun).\n",
-        "Friction modes: MuJoCo uses the larger of two geoms' frictions when neither has priority, and the hand's "
-        "skin is 1.0 (pads 1.2), so in `nominal` (the objects as `object_from_template(..., friction=mu)` builds "
-        "them) an object friction of 0.5 or 0.7 does not reach the hand-object contacts: only the object-support "
-        "contacts see it. In `object` the object geom gets priority (set by this script on the compiled world, "
-        "the package unchanged), so mu is the hand-object friction (at mu = 1 this also lowers the pads' "
-        "contacts from 1.2 to 1.0).\n",
+        "Friction: the objects are `object_from_template(..., friction=mu)`; the physical world gives the object's "
+        "geoms contact priority (`vmgrasp.execution.world.OBJECT_PRIORITY`), so mu governs all the object's "
+        "contacts, with the hand (whose skin is 1.0 and pads 1.2) and with the support alike.\n",
         "First dropped: 'fell' (the object ended below its start), 'left on the support' (the hand rose without "
         "it), 'carried, slid X cm down in the hand' (still held at the end, but it rose less than the 8 cm the "
         "rule asks: a slip during the lift, not a drop), 'slipped during the hold'; 'unstable' and 'invalid' are "
@@ -318,7 +277,7 @@ def report(rows: list[Row], timings: dict[str, float], wall: float, command: str
     if mismatched:
         parts.append(
             "\nTraced reruns that did not reproduce the batched success: "
-            + ", ".join(f"{r.label} {r.mode} mu {r.friction:g} ({r.traced_status})" for r in mismatched)
+            + ", ".join(f"{r.label} mu {r.friction:g} ({r.traced_status})" for r in mismatched)
             + "\n"
         )
     parts.append(
@@ -334,7 +293,7 @@ def report(rows: list[Row], timings: dict[str, float], wall: float, command: str
         value, finger, where = max(loads, key=lambda x: x[0])
         parts.append(
             f"\nThe largest finger-servo load over the lift and hold at any largest held mass is {value:.2f} of its "
-            f"limit ({finger}, {where.label}, {where.mode} mu {where.friction:g}); "
+            f"limit ({finger}, {where.label}, mu {where.friction:g}); "
             f"{'some servo reached its limit' if value >= 0.99 else 'no finger servo reached its limit'}: "
             "the payload is set by the grip the plan's final posture commands and by friction, not by the "
             "servos' torque limits.\n"
@@ -345,14 +304,12 @@ def report(rows: list[Row], timings: dict[str, float], wall: float, command: str
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--nthread", type=int, default=2, help="rollout threads")
-    parser.add_argument("--mode", choices=[*MODES, "both"], default="both", help="friction mode")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="markdown report")
     parser.add_argument("--no-write", action="store_true", help="print only")
     args = parser.parse_args()
-    modes = MODES if args.mode == "both" else (args.mode,)
     command = shlex.join(["python", "benchmarks/payload.py", *sys.argv[1:]])
     start = time.perf_counter()
-    rows, timings = run(args.nthread, modes)
+    rows, timings = run(args.nthread)
     wall = time.perf_counter() - start
     text = report(rows, timings, wall, command)
     print(text)

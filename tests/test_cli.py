@@ -125,6 +125,16 @@ def test_plan_and_evaluate(tmp_path):
     assert result["height_gained"] == pytest.approx(direct.height_gained, abs=1e-12)
 
 
+def test_the_judge_looks_at_an_object_too_large_for_the_hand(tmp_path):
+    # a 14 cm sphere is beyond the sphere template's 12 cm, but as an object the judge says no, it does not refuse
+    out = tmp_path / "plan.json"
+    assert run("plan", "sphere", "--diameter", "0.07", "--out", str(out)).returncode == 0
+    r = run("evaluate", str(out), "--diameter", "0.14", "--json")
+    assert r.returncode == 0, r.stderr
+    outcome = json.loads(r.stdout)
+    assert outcome["success"] is False and outcome["status"] in ("invalid", "failure")
+
+
 def test_failed_grasp_exits_0(tmp_path):
     out = tmp_path / "plan.json"
     assert run("plan", "cylinder", "--out", str(out)).returncode == 0
@@ -140,6 +150,7 @@ def test_failed_grasp_exits_0(tmp_path):
         (["--protocol", "wobble"], "error: unknown protocol 'wobble'"),
         (["--rotate", "z"], "error: --rotate expects AXIS:DEG"),
         (["--offset", "1,2"], "error: --offset needs 3"),
+        (["--diameter", "3"], "error: cylinder diameter 3.0 m is larger than an object's limit of 1 m"),
     ],
 )
 def test_evaluate_bad_input(tmp_path, args, message):

@@ -16,8 +16,8 @@ from vmgrasp.hand import FINGERS
 
 
 def test_supported_cylinder_stays_in_place_and_the_fingers_arrive_together(plan_of):
-    # measured: 1.16 cm at most (about 1 cm when the fingers close on it, 2.0-2.75 s),
-    # first contacts th 1.28, ff 1.51, lf 1.52, mf 1.80, rf 1.95 s (spread 0.67 s)
+    # measured (squeeze 25 mm): 1.41 cm at most (as the fingers close on it, from 2 s on),
+    # first contacts th 1.24, ff 1.47, lf 1.48, mf 1.76, rf 1.90 s (spread 0.65 s)
     motion = closure_motion(plan_of("cylinder", 0.05))
     assert motion.displacement.max() < 0.02  # the judge's slip limit (Limits.drift)
     assert set(FINGERS) <= set(motion.first_contact)

@@ -185,7 +185,7 @@ def test_reported_normal_forces_are_those_of_the_simulated_state(plan_of):
     assert set(live) == set(outcome.normal_force)
     for finger, force in live.items():
         assert outcome.normal_force[finger] == pytest.approx(force, rel=0.05, abs=0.05), finger
-    assert min(outcome.normal_force[f] for f in ("ff", "mf", "rf")) > 0.5  # they press
+    assert min(outcome.normal_force[f] for f in ("ff", "mf", "th")) > 0.5  # they press
 
 
 def test_a_simulation_that_warns_is_unstable_and_writes_no_log(plan_of, tmp_path, monkeypatch):

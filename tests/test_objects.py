@@ -171,3 +171,23 @@ def test_objects_grasp_command_prints_one_json_object(tmp_path):
     assert {"success", "status", "reason", "template"} <= set(out) and out["success"] is True
     assert out["template"]["kind"] == "cylinder"
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda p: p / "missing.obj", "error: no mesh file or folder at"),
+        (lambda p: _write(p / "x.obj", ""), "error: "),
+        (lambda p: _write(p / "nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n"), "error: "),
+        (lambda p: trimesh.creation.box(extents=(3.0, 0.05, 0.05)).export(p / "beam.stl") and p / "beam.stl",
+         "error: "),
+    ],
+)  # fmt: skip
+@pytest.mark.parametrize("command", ["fit", "grasp"])
+def test_bad_meshes_get_one_line_and_exit_2_on_the_command_line(tmp_path, make, message, command):
+    path = make(tmp_path)
+    r = subprocess.run([sys.executable, "-m", "vmgrasp", "objects", command, str(path)],
+                       capture_output=True, text=True, timeout=120, cwd=tmp_path)  # fmt: skip
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith(message) and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "Traceback" not in r.stderr

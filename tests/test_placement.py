@@ -74,6 +74,9 @@ def test_an_upright_bottle_is_approached_from_the_side_across_its_thin_direction
     assert result.template.kind == "cylinder" and placement.approach.startswith("side")
     approach = placement.template.pose.rotation[:, 0]
     assert abs(approach[0]) > 0.99  # world x is the 5 cm direction
+    # the fit's diameter is the section's robust mean; the plan is made for the depth the grip closes across
+    assert result.template.sizes["diameter"] > 0.055
+    assert placement.template.diameter == pytest.approx(0.05, abs=0.001)
 
 
 def test_table_edge_support_lies_where_asked():

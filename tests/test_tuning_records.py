@@ -164,3 +164,35 @@ pregrasp = { thumb_clearance = 0.05 }
     assert all("no open thumb posture clears" in r["reason"] for r in rows)
     scores = (out / "scores.md").read_text()
     assert "| thumb_far | 0/2 | 2 |" in scores and "| **chosen** | not run |" in scores
+
+
+OBJECT_SEARCHES = sorted((ROOT / "benchmarks" / "tuning" / "objects").glob("*.toml"))
+
+
+def _load_tune_objects():
+    spec = importlib.util.spec_from_file_location("tune_objects", ROOT / "benchmarks" / "tune_objects.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("path", OBJECT_SEARCHES, ids=lambda p: p.stem)
+def test_object_search_file_is_a_valid_record(path):
+    import tomllib
+
+    from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
+
+    tune_objects = _load_tune_objects()
+    spec = tomllib.loads(path.read_text())
+    assert spec["protocol"] in ("lift", "shake6") and isinstance(spec["seed"], int)
+    chosen = [name for name, c in spec["candidate"].items() if c.get("chosen")]
+    assert len(chosen) == 1
+    # today's default is the chosen candidate: it changes nothing
+    assert not any(spec["candidate"][chosen[0]].get(k) for k in ("rules", "params", "pregrasp"))
+    for name, cand in spec["candidate"].items():
+        assert isinstance(tune_objects._rules(cand.get("rules", {})), PlacementRules), name
+        settings = PlanSettings(pregrasp=cand.get("pregrasp", {}), overrides=cand.get("params", {}))
+        for grasp, fields in settings.overrides.items():
+            grasps.get(grasp).default_params().replace(**fields)
+        for grasp, fields in settings.pregrasp.items():
+            grasps.get(grasp).pregrasp_from(fields)

@@ -49,13 +49,25 @@ _EXPORTS = {
     "MeshShape": "vmgrasp.execution",
     "RealObject": "vmgrasp.execution",
     "object_from_template": "vmgrasp.execution",
+    "TableEdge": "vmgrasp.execution",
+    "fit_template": "vmgrasp.objects",
     "grasp_object": "vmgrasp.sweeps.object_grasp",
+    "place": "vmgrasp.sweeps.placement",
+    "run_objects": "vmgrasp.sweeps.object_run",
 }
 
 __all__ = sorted([*_EXPORTS, "__version__"])
 
 
+_SUBPACKAGES = ("execution", "grasps", "objects", "planning", "sweeps", "viz")
+"""Subpackages reachable as attributes (``vmgrasp.objects.load``), imported on first use."""
+
+
 def __getattr__(name: str) -> Any:
+    if name in _SUBPACKAGES:
+        value = importlib.import_module(f"vmgrasp.{name}")
+        globals()[name] = value
+        return value
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'vmgrasp' has no attribute {name!r}")

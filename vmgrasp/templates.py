@@ -23,7 +23,7 @@ WORKSPACE = 10.0
 a generous robot workspace (far positions such as 1e300 m overflow MuJoCo's arithmetic)."""
 
 
-def _check_size(kind: str, name: str, value: float, lo: float, hi: float) -> float:
+def _check_size(kind: str, name: str, value: float, lo: float, hi: float, what: str = "") -> float:
     try:
         value = float(value)
     except (TypeError, ValueError):
@@ -32,6 +32,8 @@ def _check_size(kind: str, name: str, value: float, lo: float, hi: float) -> flo
         raise TemplateError(f"{kind} {name} must be finite, got {value}")
     if value <= 0:
         raise TemplateError(f"{kind} {name} must be positive, got {value} m")
+    if what and value > hi:
+        raise TemplateError(f"{kind} {name} {value} m is larger than {what} limit of {hi:g} m (are the units metres?)")
     if not lo <= value <= hi:
         raise TemplateError(
             f"{kind} {name} {value} m is outside what the hand can grasp with this template ({lo} to {hi} m)"
@@ -39,15 +41,28 @@ def _check_size(kind: str, name: str, value: float, lo: float, hi: float) -> flo
     return value
 
 
+OBJECT_SIZE_LIMIT = 1.0
+"""[m] the largest size of a primitive object for the judge (no hand-held object is larger)."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class Template:
-    """Base of the three templates: a pose and a kind name."""
+    """Base of the three templates: a pose and a kind name.
+
+    Attributes:
+        pose: the pose in the world.
+        hand_limits: check the sizes against ``limits`` (what the hand can grasp: a
+            template). False for a primitive *object* given to the judge, which must be
+            able to say no to any size: then a size need only be positive and at most
+            OBJECT_SIZE_LIMIT.
+    """
 
     kind: ClassVar[str] = ""
     limits: ClassVar[dict[str, tuple[float, float]]] = {}
     """Accepted range [m] of each size, set by what the hand can grasp."""
 
     pose: Pose = field(default_factory=Pose)
+    hand_limits: bool = field(default=True, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.pose, Pose):
@@ -58,7 +73,11 @@ class Template:
                 f"{self.kind} position {self.pose.position} m is more than {WORKSPACE:g} m from the origin on an axis"
             )
         for name, (lo, hi) in self.limits.items():
-            object.__setattr__(self, name, _check_size(self.kind, name, getattr(self, name), lo, hi))
+            if self.hand_limits:
+                value = _check_size(self.kind, name, getattr(self, name), lo, hi)
+            else:
+                value = _check_size(self.kind, name, getattr(self, name), 0.0, OBJECT_SIZE_LIMIT, "an object's")
+            object.__setattr__(self, name, value)
 
     @property
     def sizes(self) -> dict[str, float]:

@@ -166,7 +166,8 @@ def object_from_template(
     density: float = 400.0,
     friction: float = 1.0,
 ) -> RealObject:
-    """The template's object with some sizes changed and its pose perturbed.
+    """The template's object with some sizes changed and its pose perturbed. Its sizes need
+    not be ones the hand can grasp (the judge says no to those; it does not refuse them).
 
     Raises:
         UnknownNameError: for a size the template does not have.
@@ -177,5 +178,5 @@ def object_from_template(
         if name not in template.sizes:
             raise UnknownNameError(f"{template.kind} size", name, template.sizes)
     pose = template.pose.compose(perturbation(offset, rotations))
-    shape = type(template)(**{**template.sizes, **sizes}, pose=pose)
+    shape = type(template)(**{**template.sizes, **sizes}, pose=pose, hand_limits=False)
     return RealObject(shape=shape, density=density, friction=friction)

@@ -37,10 +37,11 @@ ENTRY = GraspType(
     mechanism="vmgrasp.planning.mechanisms.medium_wrap:MediumWrap",
     pregrasp=MediumWrapPregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01),
-    project_params=dict(squeeze=0.015),
+    project_params=dict(squeeze=0.025),
     project_sources={
-        "squeeze": "4, 9, 12 and 15 mm tried by lifting the matched objects in the physical world; "
-        "with 4 mm the hand only cages the 5 cm cylinder",
+        "squeeze": "held-out 4 and 6 cm templates (benchmarks/tuning/medium_wrap_squeeze.toml): 29/30 held at "
+        "20-30 mm against 28/30 at 15 mm; at friction 0.7 the matched 5 / 7 cm wraps hold 0.8 / 0.6 kg against "
+        "0.45 / under 0.45 kg at 15 mm (earlier: 4-15 mm tried on the matched objects; 4 mm only cages)",
     },
     sweep=SweepConfig(
         shaping_size="diameter",

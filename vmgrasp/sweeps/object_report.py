@@ -135,7 +135,9 @@ def write_report(
     trials_ok = sum(r["success"] == "1" for r in rows)
     lines += [f"- trials: {_share(trials_ok, len(rows))}", ""]
     lines += ["## By category", "", *_group_table("category", "category", per), ""]
-    lines += ["## By source", "", *_group_table("source", "source", per), ""]
+    lines += ["## By source", "", *_group_table("source", "source", per), "",
+              "(ycb: YCB objects, the paper's 77 % is on its 35 of them; cdb: ContactDB household objects; "
+              "licences and provenance in models/objects/LICENSES.md.)", ""]  # fmt: skip
     lines += ["## By template", "", *_group_table("template", "template", per), ""]
     causes = collections.Counter(e["cause"] for e in per.values() if not e["held"])
     lines += ["## Objects not held, by cause", "", "| cause | objects |", "|---|---:|"]

@@ -72,6 +72,11 @@ class PlacementRules:
             (at most half the template's height).
         overhang: [m] how far a flat box's grasped end overhangs the table's edge (the
             sweeps' platform: vmgrasp.execution.world.OVERHANG).
+        diameter_along_approach: an upright cylinder's template diameter is at most the held
+            part's depth along the approach (a flattened bottle approached across its thin
+            direction is planned for that thickness: the grip closes across it).
+        box_long_sides_first: try a flat box's long sides before its short ends (a
+            shorter lever from the pinch to the centre of mass).
     """
 
     table_clearance: float = 0.002
@@ -83,6 +88,8 @@ class PlacementRules:
     cylinder_headings: int = 8
     axial_shifts: tuple[float, ...] = (0.0, 0.01, 0.02, 0.03)
     overhang: float = 0.045
+    diameter_along_approach: bool = True
+    box_long_sides_first: bool = False
 
 
 @dataclass(frozen=True)
@@ -184,6 +191,16 @@ BAND_MARGIN = 0.005
 vertices often lie exactly on the ends: a can's rims)."""
 
 
+def _extent_along(
+    points: np.ndarray, centre: np.ndarray, axis: np.ndarray, half: float, direction: np.ndarray
+) -> float:
+    """[m] the held band's extent along ``direction`` (the object's depth as the palm approaches)."""
+    rel = points - centre
+    band = rel[np.abs(rel @ axis) <= half + BAND_MARGIN]
+    along = (band if len(band) >= 3 else rel) @ direction
+    return float(np.ptp(along))
+
+
 def _thin_direction(points: np.ndarray, centre: np.ndarray, axis: np.ndarray, half: float) -> np.ndarray:
     """The section's thinnest horizontal direction (perpendicular to ``axis``) over the
     held band of the object's points (their principal axes in the section plane)."""
@@ -225,8 +242,13 @@ def approaches(
                 if shift > template.height / 2:
                     continue
                 for heading in _headings(rules.cylinder_headings, thin, axis):
+                    sizes = {}
+                    if rules.diameter_along_approach:
+                        depth = _extent_along(points, centre, axis, template.height / 2, heading)
+                        lo = Cylinder.limits["diameter"][0]
+                        sizes = {"diameter": max(lo, min(template.diameter, depth))}
                     yield (f"side, raised {shift * 100:g} cm" if shift else "side",
-                           _turned(template, _frame(heading, axis), centre + shift * axis), None)  # fmt: skip
+                           _turned(template, _frame(heading, axis), centre + shift * axis, **sizes), None)  # fmt: skip
         else:
             for tilt in rules.cylinder_tilts:
                 for sign in (1.0, -1.0):
@@ -241,8 +263,8 @@ def approaches(
         if abs(normal @ UP) >= cos_up:
             x0 = rot[:, 0] - (rot[:, 0] @ UP) * UP
             x0 /= np.linalg.norm(x0)
-            # the short ends first (k = 0, 2: the fitted width along the fingers), then the long sides
-            for k in (0, 2, 1, 3):
+            # the short ends (k = 0, 2: the fitted width along the fingers), and the long sides
+            for k in (1, 3, 0, 2) if rules.box_long_sides_first else (0, 2, 1, 3):
                 x = _headings(4, x0, UP)[k]
                 sizes = {} if k % 2 == 0 else {"width": template.length, "length": template.width}
                 try:
