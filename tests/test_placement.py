@@ -114,3 +114,25 @@ def test_the_objects_friction_governs_its_contacts_with_the_hand(plan_of):
     slips = evaluate(plan, object_from_template(plan.template, density=0.6 / volume, friction=0.3))
     assert held.success, held.reason
     assert not slips.success and slips.status == "failure"
+
+
+def test_a_flat_object_is_pinched_at_its_thick_end_and_sized_there(tmp_path):
+    # a 2 cm thick body, 8 cm long, with a 6 mm tongue 6 cm long at its -x end (a knife's
+    # handle and blade): the pinch takes the body's end, planned for its 2 cm (with the box
+    # as fitted, the first end tried is the tongue's)
+    folder = tmp_path / "knife"
+    folder.mkdir()
+    body = trimesh.creation.box(extents=(0.08, 0.04, 0.02))
+    body.apply_translation((0.04, 0.0, 0.01))
+    body.export(folder / "collision_000.obj")
+    tongue = trimesh.creation.box(extents=(0.06, 0.04, 0.006))
+    tongue.apply_translation((-0.03, 0.0, 0.003))
+    tongue.export(folder / "collision_001.obj")
+    obj = vmgrasp.objects.load(folder)
+    placement = vmgrasp.place(vmgrasp.fit_template(obj.mesh()), obj.real_object())
+    template = placement.template
+    assert placement.approach == "table edge" and template.kind == "box"
+    near_end = np.asarray(template.pose.position) - template.pose.rotation[:, 1] * template.length / 2
+    assert near_end[0] == pytest.approx(0.08, abs=0.003)  # the body's end, not the tongue's
+    assert template.thickness == pytest.approx(0.02, abs=0.001)
+    assert template.pose.position[2] == pytest.approx(0.01, abs=0.001)

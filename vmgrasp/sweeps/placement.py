@@ -21,7 +21,8 @@ object (no per-object table):
      towards either end;
    * flat box lying flat: the object at a table's edge, the grasped end overhanging it
      by ``overhang`` (the index curls under it, as on the sweeps' platform): each of the
-     four ends in turn, the short ends first;
+     four ends in turn, the thickest first where the pinch closes (the box sized from the
+     object's hull surface within ``pinch_band`` of that edge), ties short ends first;
    * box standing on edge: its top edge, pinched from above, thumb on either face.
 
    When no approach clears, the one with the most clearance is kept, and the judge says
@@ -75,6 +76,9 @@ class PlacementRules:
         diameter_along_approach: an upright cylinder's template diameter is at most the held
             part's depth along the approach (a flattened bottle approached across its thin
             direction is planned for that thickness: the grip closes across it).
+        pinch_band: [m] if positive, a flat box is sized (thickness, mid-plane) from the
+            object's hull surface within this of the grasped edge, where the pinch closes.
+        thickest_end_first: try a flat box's ends in the order of that thickness, thickest first.
         box_long_sides_first: try a flat box's long sides before its short ends (a
             shorter lever from the pinch to the centre of mass).
     """
@@ -90,6 +94,8 @@ class PlacementRules:
     overhang: float = 0.045
     diameter_along_approach: bool = True
     box_long_sides_first: bool = False
+    pinch_band: float = 0.015
+    thickest_end_first: bool = True
 
 
 @dataclass(frozen=True)
@@ -191,6 +197,20 @@ BAND_MARGIN = 0.005
 vertices often lie exactly on the ends: a can's rims)."""
 
 
+def _sized_at_pinch(box: FlatBox, surface: np.ndarray, band: float) -> tuple[FlatBox, float]:
+    """The box sized from the object's band under the pinch: within ``band`` [m] of its near
+    edge (its -y end), the thickness and mid-plane of the hull surface there (5th to 95th
+    percentile along the normal); the plan then closes on what the pinch will hold."""
+    local = box.pose.inverse().apply(surface)
+    near = local[(local[:, 1] <= -box.length / 2 + band) & (np.abs(local[:, 0]) <= box.width / 2)]
+    if len(near) < 20:
+        return box, box.thickness
+    lo_z, hi_z = np.percentile(near[:, 2], [5, 95])
+    depth = float(max(FlatBox.limits["thickness"][0], min(box.thickness, hi_z - lo_z)))
+    centre = box.pose.apply(np.array([0.0, 0.0, (lo_z + hi_z) / 2]))
+    return _turned(box, box.pose.rotation, centre, thickness=depth), depth
+
+
 def _extent_along(
     points: np.ndarray, centre: np.ndarray, axis: np.ndarray, half: float, direction: np.ndarray
 ) -> float:
@@ -218,10 +238,11 @@ def _thin_direction(points: np.ndarray, centre: np.ndarray, axis: np.ndarray, ha
 
 
 def approaches(
-    template: Template, points: np.ndarray, rules: PlacementRules
+    template: Template, points: np.ndarray, rules: PlacementRules, surface: np.ndarray | None = None
 ) -> Iterator[tuple[str, Template, TableEdge | None]]:
     """The approaches to try for ``template`` (in the world), in the rule's order: (label,
-    turned template, support). ``points`` are the object's vertices in the world [m]."""
+    turned template, support). ``points`` are the object's vertices in the world [m],
+    ``surface`` points sampled on its collision hulls (for the pinch's band; None: not used)."""
     cos_up = np.cos(np.radians(rules.upright_angle))
     rot = template.pose.rotation
     centre = np.asarray(template.pose.position)
@@ -264,6 +285,7 @@ def approaches(
             x0 = rot[:, 0] - (rot[:, 0] @ UP) * UP
             x0 /= np.linalg.norm(x0)
             # the short ends (k = 0, 2: the fitted width along the fingers), and the long sides
+            ends = []
             for k in (1, 3, 0, 2) if rules.box_long_sides_first else (0, 2, 1, 3):
                 x = _headings(4, x0, UP)[k]
                 sizes = {} if k % 2 == 0 else {"width": template.length, "length": template.width}
@@ -271,6 +293,14 @@ def approaches(
                     turned = _turned(template, _frame(x, UP), **sizes)
                 except TemplateError:  # a long side wider than the pinch can span
                     continue
+                if surface is not None and rules.pinch_band > 0:
+                    turned, depth = _sized_at_pinch(turned, surface, rules.pinch_band)
+                else:
+                    depth = turned.thickness
+                ends.append((depth, turned))
+            if rules.thickest_end_first:
+                ends.sort(key=lambda e: -round(e[0], 3))  # stable: ties keep the order above
+            for _, turned in ends:
                 y = turned.pose.rotation[:, 1]
                 edge = centre - y * (turned.length / 2 - rules.overhang)
                 yield "table edge", turned, TableEdge((float(edge[0]), float(edge[1])), (float(-y[0]), float(-y[1])))
@@ -316,6 +346,22 @@ def object_points(real: RealObject) -> np.ndarray:
     return np.asarray(real.pose.position, dtype=float)[None]
 
 
+SURFACE_SAMPLES = 20000
+"""Points sampled on an object's collision hulls for the pinch's band (seeded)."""
+
+
+def object_surface(real: RealObject) -> np.ndarray:
+    """Points [m] on the object's collision surface in the world: its pieces' convex hulls,
+    as MuJoCo collides them (a primitive's centre for a template object)."""
+    if not isinstance(real.shape, MeshShape):
+        return np.asarray(real.pose.position, dtype=float)[None]
+    import trimesh
+
+    hull = trimesh.util.concatenate([trimesh.Trimesh(v, f).convex_hull for v, f in real.shape.vertices_faces()])
+    samples, _ = trimesh.sample.sample_surface(hull, SURFACE_SAMPLES, seed=0)
+    return real.pose.apply(np.asarray(samples))
+
+
 def place(
     fit: TemplateFit,
     real: RealObject,
@@ -340,12 +386,13 @@ def place(
     rules = rules or PlacementRules()
     settings = settings or PlanSettings()
     points = object_points(real)
+    surface = object_surface(real) if rules.pinch_band > 0 else None
     best: Placement | None = None
     tried = 0
     for candidate in graspable_candidates(fit, kind):
         template = candidate.template()
         template = template.with_pose(real.pose.compose(template.pose))
-        for label, turned, support in approaches(template, points, rules):
+        for label, turned, support in approaches(template, points, rules, surface):
             tried += 1
             result = _margin(turned, dataclasses.replace(real, support=support), rules, settings)
             if result is None:
