@@ -124,17 +124,8 @@ def objects_run(
     """
     import time
 
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
     from vmgrasp.cli.options import check_out_folder
+    from vmgrasp.cli.progress import ResumableProgress
     from vmgrasp.errors import ParameterError
     from vmgrasp.sweeps.object_run import Jitter, run_objects
     from vmgrasp.sweeps.runner import check_workers
@@ -144,30 +135,10 @@ def objects_run(
     check_protocol(protocol)
     if not 0 <= jitters <= 50:
         raise ParameterError(f"--jitters must be 0 to 50, got {jitters}")
-    console = Console(stderr=True)
-    columns = (TextColumn("objects"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[last]}"),
-               TimeElapsedColumn(), TimeRemainingColumn())  # fmt: skip
-    progress = Progress(*columns, console=console, transient=False)
-    state: dict = {}
-
-    def update(done: int, total: int, name: str) -> None:
-        if "task" not in state:
-            progress.start()
-            state["task"] = progress.add_task("objects", total=total, last="")
-        progress.update(state["task"], completed=done, total=total, last=name)
-
     start = time.perf_counter()
-    try:
+    with ResumableProgress("objects", out / "results.csv", "objects") as progress:
         result = run_objects(out, objects_dir=objects_dir, only=only, protocol=protocol, workers=workers, seed=seed,
-                             jitter=Jitter(count=jitters), on_progress=update)  # fmt: skip
-    except KeyboardInterrupt:
-        if "task" in state:
-            progress.stop()
-        console.print(f"interrupted: finished objects are in {out / 'results.csv'}; rerun the same command to resume")
-        raise typer.Exit(code=130) from None
-    finally:
-        if "task" in state:
-            progress.stop()
+                             jitter=Jitter(count=jitters), on_progress=progress.update)  # fmt: skip
     from vmgrasp.sweeps.object_report import held_by_object
 
     per = held_by_object(result.rows)

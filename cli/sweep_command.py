@@ -24,50 +24,28 @@ def sweep_command(
     Results are appended as trials finish; rerunning the same command resumes, skipping
     what is done. Writes results.csv, size_tolerance.png, pose_tolerance.png, report.md.
     """
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
+    import time
 
+    from vmgrasp.cli.progress import ResumableProgress
     from vmgrasp.sweeps import sweep
     from vmgrasp.sweeps.runner import check_workers
 
     check_out_folder(out)
     check_workers(workers)
-    console = Console(stderr=True)
-    columns = (TextColumn("sweep {task.description}"), BarColumn(), MofNCompleteColumn(),
-               TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), TimeRemainingColumn())  # fmt: skip
-    progress = Progress(*columns, console=console, transient=False)
-    state: dict = {}
+    start: list[tuple[float, int]] = []
 
-    def update(done: int, total: int) -> None:
-        """Progress, shown from the first finished batch on (a refused sweep shows none)."""
-        import time
+    with ResumableProgress(f"sweep {which}", out / "results.csv", "trials") as progress:
 
-        now = time.perf_counter()
-        if "task" not in state:
-            progress.start()
-            state.update(task=progress.add_task(which, total=None, rate=""), start=(now, done))
-        t0, d0 = state["start"]
-        rate = f"{(done - d0) / (now - t0):.2f} trials/s" if now > t0 and done > d0 else ""
-        progress.update(state["task"], completed=done, total=total, rate=rate)
+        def update(done: int, total: int) -> None:
+            now = time.perf_counter()
+            if not start:
+                start.append((now, done))
+            t0, d0 = start[0]
+            rate = f"{(done - d0) / (now - t0):.2f} trials/s" if now > t0 and done > d0 else ""
+            progress.update(done, total, rate)
 
-    try:
         result = sweep(which, out, grasp_names=tuple(grasp) if grasp else None, protocol=protocol,
                        workers=workers, quick=quick, seed=seed, on_progress=update)  # fmt: skip
-    except KeyboardInterrupt:
-        if "task" in state:
-            progress.stop()
-        console.print(f"interrupted: finished trials are in {out / 'results.csv'}; rerun the same command to resume")
-        raise typer.Exit(code=130) from None
-    finally:
-        if "task" in state:
-            progress.stop()
     _print_sweep_summary(result)
 
 

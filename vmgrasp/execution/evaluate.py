@@ -106,13 +106,13 @@ def initial_state(plan: Plan, world: World) -> np.ndarray:
 def start_overlap(plan: Plan, world: World) -> tuple[str, float] | None:
     """(geom name, depth [m]) of the worst overlap of the open hand with the object or its
     support at the start, or None if the hand is clear."""
-    name, dist = start_clearance(world, plan.q[0], 0.01)
-    return (name.replace(" to ", " in "), -dist) if dist < 0 else None
+    hand, other, dist = start_clearance(world, plan.q[0], 0.01)
+    return (f"{hand} in {other}", -dist) if dist < 0 else None
 
 
 def start_clearance(
     world: World, q0: np.ndarray, reach: float, others: Sequence[int] | None = None
-) -> tuple[str, float]:
+) -> tuple[str, str, float]:
     """The open hand's closest approach to the object or its support at the start.
 
     Args:
@@ -122,7 +122,8 @@ def start_clearance(
         others: the geoms to measure to (default: the object's and the support's).
 
     Returns:
-        ("<hand geom> to <other geom>", signed distance [m]; negative: overlap depth).
+        (hand geom name, other geom name, signed distance [m]; negative: overlap depth);
+        empty names when nothing is within ``reach``.
     """
     model = world.model
     data = mujoco.MjData(model)
@@ -130,12 +131,12 @@ def start_clearance(
         data.qpos[model.joint(name).qposadr[0]] = q0[j]
     mujoco.mj_kinematics(model, data)
     fromto = np.zeros(6)
-    worst = ("", reach)
+    worst = ("", "", reach)
     for g in world.hand_geoms:
         for other in world.object_geoms + world.support_geoms if others is None else others:
             dist = mujoco.mj_geomDistance(model, data, g, other, reach, fromto)
-            if dist < worst[1]:
-                worst = (f"{model.geom(g).name} to {model.geom(other).name}", float(dist))
+            if dist < worst[2]:
+                worst = (model.geom(g).name, model.geom(other).name, float(dist))
     return worst
 
 

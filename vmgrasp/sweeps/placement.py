@@ -211,23 +211,17 @@ def _sized_at_pinch(box: FlatBox, surface: np.ndarray, band: float) -> tuple[Fla
     return _turned(box, box.pose.rotation, centre, thickness=depth), depth
 
 
-def _extent_along(
-    points: np.ndarray, centre: np.ndarray, axis: np.ndarray, half: float, direction: np.ndarray
-) -> float:
-    """[m] the held band's extent along ``direction`` (the object's depth as the palm approaches)."""
+def _held_band(points: np.ndarray, centre: np.ndarray, axis: np.ndarray, half: float) -> np.ndarray:
+    """The object's points [m, relative to ``centre``] within the held part's ends (all of
+    them when fewer than three are)."""
     rel = points - centre
     band = rel[np.abs(rel @ axis) <= half + BAND_MARGIN]
-    along = (band if len(band) >= 3 else rel) @ direction
-    return float(np.ptp(along))
+    return band if len(band) >= 3 else rel
 
 
-def _thin_direction(points: np.ndarray, centre: np.ndarray, axis: np.ndarray, half: float) -> np.ndarray:
+def _thin_direction(band: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """The section's thinnest horizontal direction (perpendicular to ``axis``) over the
-    held band of the object's points (their principal axes in the section plane)."""
-    rel = points - centre
-    band = rel[np.abs(rel @ axis) <= half + BAND_MARGIN]
-    if len(band) < 3:
-        band = rel
+    held band (its principal axes in the section plane)."""
     u = _perpendicular(axis)
     v = np.cross(axis, u)
     flat = np.column_stack([band @ u, band @ v])
@@ -258,14 +252,15 @@ def approaches(
         axis = rot[:, 2]
         if abs(axis @ UP) >= cos_up:
             axis = axis if axis @ UP > 0 else -axis
-            thin = _thin_direction(points, centre, axis, template.height / 2)
+            band = _held_band(points, centre, axis, template.height / 2)
+            thin = _thin_direction(band, axis)
             for shift in rules.axial_shifts:
                 if shift > template.height / 2:
                     continue
                 for heading in _headings(rules.cylinder_headings, thin, axis):
                     sizes = {}
                     if rules.diameter_along_approach:
-                        depth = _extent_along(points, centre, axis, template.height / 2, heading)
+                        depth = float(np.ptp(band @ heading))  # the held part's depth along the approach
                         lo = Cylinder.limits["diameter"][0]
                         sizes = {"diameter": max(lo, min(template.diameter, depth))}
                     yield (f"side, raised {shift * 100:g} cm" if shift else "side",
@@ -329,9 +324,9 @@ def _margin(
     q0 = coupled.hand_q(coupled.qpos0)[0]
     worst = (np.inf, "")
     for geoms, margin in ((world.support_geoms, rules.table_clearance), (world.object_geoms, rules.object_clearance)):
-        name, dist = start_clearance(world, q0, REACH, others=geoms)
+        hand, other, dist = start_clearance(world, q0, REACH, others=geoms)
         if dist - margin < worst[0]:
-            worst = (dist - margin, name)
+            worst = (dist - margin, f"{hand} to {other}")
     return worst
 
 
