@@ -36,6 +36,7 @@ from vmgrasp.cli.options import (
     scratch_recording,
     spawn_viewer,
 )
+from vmgrasp.cli.pipeline_commands import pipeline_app
 from vmgrasp.cli.sweep_command import sweep_command
 from vmgrasp.errors import VmgraspError
 from vmgrasp.templates import TEMPLATE_KINDS, Template
@@ -54,6 +55,7 @@ export_app = typer.Typer(
 app.add_typer(plan_app, name="plan")
 app.add_typer(export_app, name="export-mjcf")
 app.add_typer(objects_app, name="objects")
+app.add_typer(pipeline_app, name="pipeline")
 app.command("sweep")(sweep_command)
 
 def _template(kind: str, position: str, orientation: str, sizes: dict[str, float]) -> Template:

@@ -32,7 +32,7 @@ def test_import_contracts_hold(tmp_path):
     pytest.importorskip("importlinter")
     r = _lint(ROOT / "pyproject.toml", tmp_path)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "6 kept, 0 broken" in r.stdout
+    assert "7 kept, 0 broken" in r.stdout
 
 
 @pytest.mark.parametrize(

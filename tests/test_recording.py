@@ -89,3 +89,17 @@ def test_execution_recording(plan_of, tmp_path):
     assert len(points[-1]) >= 2
     text = _column(chunks, "/outcome", "TextDocument:text", static=True)
     assert "status: success" in text[0][0]
+
+
+def test_pipeline_recording_holds_what_the_camera_saw_and_the_execution(tmp_path):
+    from vmgrasp.sweeps.pipeline import run_trial_traced
+    from vmgrasp.viz import record_pipeline
+
+    trial, trace = run_trial_traced("ycb_apple", seed=3, trace_execution=True)
+    path = record_pipeline(trial, trace, tmp_path / "trial.rrd")
+    chunks = list(chunk.RrdReader(str(path)).store().stream())
+    entities = _entities(chunks)
+    assert {"/world/camera", "/world/camera/depth", "/world/cloud", "/world/segmented", "/world/seen_hull",
+            "/world/template", "/pipeline", "/outcome", "/world/object"} <= entities  # fmt: skip
+    points = np.array(_column(chunks, "/world/segmented", "Points3D:positions", static=True)).reshape(-1, 3)
+    np.testing.assert_allclose(points, trace.segmentation.object_points.astype(np.float32), atol=1e-6)

@@ -54,12 +54,15 @@ _EXPORTS = {
     "grasp_object": "vmgrasp.sweeps.object_grasp",
     "place": "vmgrasp.sweeps.placement",
     "run_objects": "vmgrasp.sweeps.object_run",
+    "run_trial": "vmgrasp.sweeps.pipeline",
+    "DepthCamera": "vmgrasp.perception",
+    "fit_cloud": "vmgrasp.perception",
 }
 
 __all__ = sorted([*_EXPORTS, "__version__"])
 
 
-_SUBPACKAGES = ("execution", "grasps", "objects", "planning", "sweeps", "viz")
+_SUBPACKAGES = ("execution", "grasps", "objects", "perception", "planning", "sweeps", "viz")
 """Subpackages reachable as attributes (``vmgrasp.objects.load``), imported on first use."""
 
 

@@ -43,3 +43,7 @@ class PlanFileError(VmgraspError):
 
 class PlanningError(VmgraspError):
     """The planning simulation failed: it diverged, went unstable or started in contact."""
+
+
+class SegmentationError(VmgraspError):
+    """No table or no object could be segmented from a camera's point cloud."""

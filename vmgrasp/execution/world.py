@@ -173,30 +173,41 @@ def _add_support(spec: mujoco.MjSpec, obj: RealObject, z_top: float) -> None:
     SUPPORTS.get(obj.kind, _table)(spec, obj.shape, z_top)
 
 
-def _add_object(spec: mujoco.MjSpec, obj: RealObject) -> None:
+def add_object_body(spec: mujoco.MjSpec, obj: RealObject, name: str = "object") -> mujoco.MjsBody:
+    """Add ``obj`` to ``spec`` as a free body called ``name``, with one geom per mesh piece
+    (or its primitive): the object's density and friction, and contact priority
+    OBJECT_PRIORITY. Its geoms are named ``{name}_geom``, ``{name}_geom1``, ..."""
     pose = obj.pose
-    body = spec.worldbody.add_body(name="object", pos=np.asarray(pose.position), quat=np.asarray(pose.quaternion))
-    body.add_freejoint(name="object_free")
-    def object_geom(name: str) -> mujoco.MjsGeom:
-        geom = body.add_geom(name=name, default=spec.find_default("object"))
+    body = spec.worldbody.add_body(name=name, pos=np.asarray(pose.position), quat=np.asarray(pose.quaternion))
+    body.add_freejoint(name=f"{name}_free")
+
+    default = spec.find_default("object")
+
+    def object_geom(geom_name: str) -> mujoco.MjsGeom:
+        geom = body.add_geom(name=geom_name, default=default) if default is not None else body.add_geom(name=geom_name)
         geom.density = obj.density
         geom.friction = [obj.friction, 0.005, 0.0001]
         geom.priority = OBJECT_PRIORITY
         return geom
 
-    geom = object_geom("object_geom")
+    geom = object_geom(f"{name}_geom")
     shape = obj.shape
     if isinstance(shape, MeshShape):
         for k, (vertices, faces) in enumerate(shape.vertices_faces()):
             if k:  # one geom per piece, alike but for the mesh
-                geom = object_geom(f"object_geom{k}")
-            spec.add_mesh(name=f"object_mesh{k}", uservert=vertices.reshape(-1), userface=faces.reshape(-1))
+                geom = object_geom(f"{name}_geom{k}")
+            spec.add_mesh(name=f"{name}_mesh{k}", uservert=vertices.reshape(-1), userface=faces.reshape(-1))
             geom.type = mujoco.mjtGeom.mjGEOM_MESH
-            geom.meshname = f"object_mesh{k}"
+            geom.meshname = f"{name}_mesh{k}"
     else:
         kind, size = shape.geom()
         geom.type = GEOM_TYPES[kind]
         geom.size = size
+    return body
+
+
+def _add_object(spec: mujoco.MjSpec, obj: RealObject) -> None:
+    add_object_body(spec, obj)
     for name, sensor_type, extra in (
         ("obj_rel_pos", mujoco.mjtSensor.mjSENS_FRAMEPOS, "rh_palm"),
         ("obj_rel_quat", mujoco.mjtSensor.mjSENS_FRAMEQUAT, "rh_palm"),

@@ -480,7 +480,7 @@ def _quaternion(rot: np.ndarray) -> tuple[float, float, float, float]:
     return tuple(float(v) for v in q)  # type: ignore[return-value]
 
 
-def _candidate(
+def make_candidate(
     kind: str,
     sizes: dict[str, float],
     position: np.ndarray,
@@ -552,7 +552,7 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
     if not np.any(valid):  # no measurable section: a token candidate that scores nothing
         sizes = {"diameter": float(np.median(ctx.extents[others])), "height": length}
         res = _cylinder_distance(z, np.hypot(x, y), sizes["diameter"] / 2, length / 2)
-        return _candidate("cylinder", sizes, ctx.centre, rot, 0.0, float(res.mean()), 0.0, "no measurable section")
+        return make_candidate("cylinder", sizes, ctx.centre, rot, 0.0, float(res.mean()), 0.0, "no measurable section")
     start, stop = _longest_band(np.stack([diam, prof["aspect"]]), valid, RUN_SPREAD)
     t = prof["thickness"]
     d = float(np.median(diam[start:stop]))
@@ -579,7 +579,7 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
         f"cross-section aspect {aspect:.2f} ({'round' if flat < 0.5 else 'flat'}, threshold {FLATNESS_RATIO:g}), "
         f"spans {share:.0%} of the length"
     )
-    return _candidate("cylinder", {"diameter": d, "height": h}, position, rot, score, residual, coverage, why)
+    return make_candidate("cylinder", {"diameter": d, "height": h}, position, rot, score, residual, coverage, why)
 
 
 def _slice_profile(z: np.ndarray, x: np.ndarray, y: np.ndarray, length: float) -> dict[str, Any]:
@@ -813,7 +813,7 @@ def _fit_sphere(ctx: _Context) -> TemplateCandidate:
         f"sphere: extents ratio largest/smallest {ratio:.2f} "
         f"({'roughly isotropic' if iso >= 0.5 else 'not isotropic'}, threshold {ISOTROPY_RATIO:g})"
     )
-    return _candidate("sphere", {"diameter": 2 * radius}, c, ctx.axes, score, residual, coverage, why)
+    return make_candidate("sphere", {"diameter": 2 * radius}, c, ctx.axes, score, residual, coverage, why)
 
 
 # ---------------------------------------------------------------------------------------
@@ -840,7 +840,7 @@ def _fit_box(ctx: _Context) -> TemplateCandidate:
         f"box: extents ratio middle/smallest {ratio:.2f} "
         f"({'two dominant dimensions, thin third' if flat >= 0.5 else 'not flat'}, threshold {FLATNESS_RATIO:g})"
     )
-    return _candidate("box", {"thickness": c, "width": b, "length": a}, centre, rot, score, residual, coverage, why)
+    return make_candidate("box", {"thickness": c, "width": b, "length": a}, centre, rot, score, residual, coverage, why)
 
 
 def _box_surface(half: np.ndarray, count: int = 800) -> np.ndarray:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from vmgrasp.viz.execution_recording import record_execution
+from vmgrasp.viz.pipeline_recording import record_pipeline
 from vmgrasp.viz.plan_recording import record_plan
 
-__all__ = ["record_execution", "record_plan"]
+__all__ = ["record_execution", "record_pipeline", "record_plan"]

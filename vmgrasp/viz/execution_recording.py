@@ -27,10 +27,11 @@ CONTACT_COLOR = (250, 230, 30)
 def record_execution(trace: ExecutionTrace, path: str | Path) -> Path:
     """Write a Rerun recording of an execution (vmgrasp.execution.evaluate_traced) to
     ``path`` (an .rrd file), atomically."""
-    return write_recording(path, "execution", lambda rec: _write(rec, trace))
+    return write_recording(path, "execution", lambda rec: log_execution(rec, trace))
 
 
-def _write(rec: rr.RecordingStream, trace: ExecutionTrace) -> None:
+def log_execution(rec: rr.RecordingStream, trace: ExecutionTrace) -> None:
+    """Log an execution's geometry, contacts and outcome to ``rec`` (entity paths above)."""
     world, states, dt, outcome = trace.world, trace.states, trace.dt, trace.outcome
     model = world.model
     n = len(states)

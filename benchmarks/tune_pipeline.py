@@ -1,0 +1,94 @@
+"""Choices of the pipeline's perception, compared on objects kept apart from the reported ones.
+
+The tuning objects are the everyday objects' tuning subset (vmgrasp.sweeps.object_run.tuning_subset)
+less the paper set the pipeline reports on (vmgrasp.sweeps.pipeline_run.PAPER_SET); the trial
+seeds (100, 101, 102) are not the batch's. Each candidate is a change of PipelineSettings.
+
+    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...]
+
+writes benchmarks/results/tuning/pipeline/scores.md (trials succeeded per candidate, and per object).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from vmgrasp.sweeps.object_run import tuning_subset
+from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
+from vmgrasp.sweeps.pipeline_run import PAPER_SET
+
+SEEDS = (100, 101, 102)
+OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
+
+
+def _fit(**changes):
+    base = PipelineSettings()
+    return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **changes))
+
+
+CANDIDATES = {
+    # a cylinder's section: the circle through the seen wall, or the hull's section where the circle is wider
+    # (run before the sphere rule existed: 12 / 54 against 16 / 54; hull_caps_circle adopted)
+    "circle always": _fit(hull_caps_circle=False, sphere_rms=0.0),
+    "hull caps the circle": _fit(hull_caps_circle=True, sphere_rms=0.0),
+    # then: a graspable sphere fitting the seen points within sphere_rms goes first
+    "hull caps, sphere within 2 mm first (adopted)": _fit(hull_caps_circle=True, sphere_rms=0.002),
+    "hull caps, sphere within 3 mm first": _fit(hull_caps_circle=True, sphere_rms=0.003),
+}
+
+
+def objects() -> list[str]:
+    paper = set(PAPER_SET)
+    return [n for n in tuning_subset() if n not in paper]
+
+
+def _one(args: tuple[str, str, int]) -> tuple[str, str, int, bool, str, str]:
+    cand, name, seed = args
+    t = run_trial(name, seed=seed, settings=CANDIDATES[cand])
+    kind = t.template.kind if t.template is not None else "-"
+    return cand, name, seed, t.success, t.stage, kind
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--only", nargs="*", help="candidate names to run (default: all)")
+    args = ap.parse_args()
+    cands = args.only or list(CANDIDATES)
+    jobs = [(c, n, s) for c in cands for n in objects() for s in SEEDS]
+    start = time.perf_counter()
+    with ProcessPoolExecutor(args.workers) as pool:
+        rows = list(pool.map(_one, jobs))
+    wall = time.perf_counter() - start
+    OUT.mkdir(parents=True, exist_ok=True)
+    lines = [
+        "# Pipeline perception choices, on the tuning objects",
+        "",
+        f"Objects: {', '.join(objects())} (the everyday objects' tuning subset less the paper set); "
+        f"seeds {', '.join(map(str, SEEDS))}; {len(rows)} trials in {wall:.0f} s "
+        f"(`python benchmarks/tune_pipeline.py --workers {args.workers}`).",
+        "",
+        "| candidate | trials succeeded |",
+        "|---|---:|",
+    ]
+    for c in cands:
+        ok = sum(r[3] for r in rows if r[0] == c)
+        lines.append(f"| {c} | {ok} of {sum(r[0] == c for r in rows)} |")
+    lines += ["", "| object | " + " | ".join(cands) + " |", "|---|" + "---:|" * len(cands)]
+    for n in objects():
+        cells = []
+        for c in cands:
+            mine = [r for r in rows if r[0] == c and r[1] == n]
+            stages = ",".join(sorted({r[4] for r in mine if not r[3]}))
+            cells.append(f"{sum(r[3] for r in mine)}/{len(mine)} {mine[0][5]}" + (f" ({stages})" if stages else ""))
+        lines.append(f"| {n} | " + " | ".join(cells) + " |")
+    (OUT / "scores.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

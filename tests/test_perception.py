@@ -1,0 +1,282 @@
+"""The simulated depth camera, its noise, segmentation and the partial-cloud fit."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from vmgrasp.errors import SegmentationError
+from vmgrasp.execution import object_from_template
+from vmgrasp.perception.camera import DepthCamera
+from vmgrasp.perception.cloud_fit import fit_cloud
+from vmgrasp.perception.noise import DepthNoise
+from vmgrasp.perception.scene import Table, camera_scene
+from vmgrasp.perception.segmentation import Segmentation, SegmentationSettings, segment
+from vmgrasp.poses import Pose
+from vmgrasp.templates import Sphere
+
+SMALL = DepthCamera(width=212, height=120)
+UP = np.array([0.0, 0.0, 1.0])
+
+
+def _world_rays(cam):
+    return cam.pixel_directions() @ cam.rotation.T  # z-depth s puts the point at position + s * ray
+
+
+def test_depth_of_the_table_plane_matches_ray_plane_intersection():
+    model = camera_scene([], Table(size=(3.0, 3.0), height=0.0))
+    depth, normals = SMALL.render(model)
+    rays = _world_rays(SMALL)
+    s = -SMALL.position[2] / rays[..., 2]  # z-depth where each ray meets z = 0
+    hit = SMALL.position + s[..., None] * rays
+    on_table = (s > 0) & np.all(np.abs(hit[..., :2]) < 1.4, axis=-1)
+    assert on_table.mean() > 0.5
+    np.testing.assert_allclose(depth[on_table], s[on_table], atol=1e-9)
+    np.testing.assert_allclose(normals[on_table], np.broadcast_to(UP, normals[on_table].shape), atol=1e-9)
+    # the hand-computed focal length of 212 px over 87 deg
+    assert SMALL.fx == pytest.approx(106 / math.tan(math.radians(43.5)))
+
+
+def test_depth_of_a_sphere_matches_ray_sphere_intersection():
+    radius, centre = 0.04, np.array([0.01, -0.02, 0.04])
+    ball = object_from_template(Sphere(diameter=2 * radius, pose=Pose(tuple(centre))))
+    cam = DepthCamera(width=160, height=120, hfov=20.0, vfov=15.0, target=tuple(centre), distance=0.5)
+    depth, _ = cam.render(camera_scene([ball], Table(height=0.0)))
+    rays = _world_rays(cam)
+    # |p + s r - c|^2 = R^2 with r the pixel ray (z component 1 in the camera frame)
+    oc = cam.position - centre
+    a = np.sum(rays * rays, axis=-1)
+    b = 2 * np.sum(rays * oc, axis=-1)
+    c = oc @ oc - radius**2
+    disc = b * b - 4 * a * c
+    hits = disc > 1e-6
+    s = (-b - np.sqrt(np.where(hits, disc, 0.0))) / (2 * a)
+    assert hits.mean() > 0.2
+    np.testing.assert_allclose(depth[hits], s[hits], atol=1e-6)
+    points = cam.points(np.where(hits, depth, 0.0))
+    np.testing.assert_allclose(np.linalg.norm(points - centre, axis=1), radius, atol=1e-6)
+
+
+def test_depth_noise_follows_the_stereo_formula_and_is_quantised():
+    noise = DepthNoise(edge_dropout=0.0, dropout=0.0, depth_unit=0.0)
+    fx = DepthCamera().fx
+    # Intel's RMS formula, by hand: 0.65^2 * 0.08 / (446.8 px * 0.05 m) = 1.51 mm
+    assert noise.sigma(0.65, fx) == pytest.approx(0.65**2 * 0.08 / (424 / math.tan(math.radians(43.5)) * 0.05))
+    assert noise.sigma(0.65, fx) == pytest.approx(0.00151, abs=1e-5)
+    depth = np.full((200, 300), 0.65)
+    normals = np.zeros((200, 300, 3))
+    normals[..., 2] = -1.0
+    rays = np.zeros((200, 300, 3))
+    rays[..., 2] = 1.0
+    noisy = noise.apply(depth, normals, rays, fx, seed=1)
+    err = (noisy - depth) / noise.sigma(0.65, fx)
+    assert np.std(err) == pytest.approx(1.0, abs=0.03)
+    assert abs(np.mean(err)) < 0.03
+    assert np.array_equal(noise.apply(depth, normals, rays, fx, seed=1), noisy)  # seeded
+    quantised = DepthNoise(edge_dropout=0.0, dropout=0.0).apply(depth, normals, rays, fx, seed=1)
+    np.testing.assert_allclose(quantised * 1000, np.round(quantised * 1000), atol=1e-9)
+
+
+def test_grazing_surfaces_edges_and_dropout_lose_pixels():
+    shape = (100, 100)
+    depth = np.full(shape, 0.6)
+    depth[:, 50:] = 0.7  # a 10 cm depth edge down the middle
+    rays = np.zeros((*shape, 3))
+    rays[..., 2] = 1.0
+    normals = np.zeros((*shape, 3))
+    normals[..., 2] = -1.0
+    tilt = math.radians(85.0)  # the top rows seen 85 deg from their normal
+    normals[:10] = (math.sin(tilt), 0.0, -math.cos(tilt))
+    noisy = DepthNoise(edge_dropout=1.0, dropout=0.0).apply(depth, normals, rays, 447.0, seed=0)
+    assert np.all(noisy[:10] == 0)  # grazing: no depth
+    assert np.all(noisy[10:, 49:51] == 0)  # both sides of the edge
+    assert np.all(noisy[10:, :49] > 0) and np.all(noisy[10:, 51:] > 0)
+    sparse = DepthNoise(edge_dropout=0.0, dropout=0.2).apply(depth, normals, rays, 447.0, seed=0)
+    assert np.mean(sparse[10:] == 0) == pytest.approx(0.2, abs=0.02)
+
+
+def _plane(rng, half=0.25, spacing=0.004):
+    xs = np.arange(-half, half, spacing)
+    x, y = np.meshgrid(xs, xs)
+    return np.column_stack([x.ravel(), y.ravel(), rng.normal(0.0, 0.001, x.size)])
+
+
+def _sphere_cap(rng, centre, radius, n=3000, towards=(-1.0, 0.0, 1.0)):
+    """Points of the sphere's half that faces ``towards`` (a camera's side), 1 mm noise."""
+    v = rng.normal(size=(4 * n, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    v = v[v @ np.asarray(towards) > 0][:n]
+    return np.asarray(centre) + v * (radius + rng.normal(0.0, 0.001, (len(v), 1)))
+
+
+def test_segmentation_finds_the_plane_and_the_largest_cluster():
+    rng = np.random.default_rng(0)
+    big = _sphere_cap(rng, (0.05, 0.02, 0.04), 0.04)
+    small = _sphere_cap(rng, (-0.15, -0.1, 0.02), 0.02, n=600)
+    cloud = np.vstack([_plane(rng), big, small, [[0.0, 0.0, 2.0]]])  # and one stray point far above
+    seg = segment(cloud)
+    assert seg.normal @ UP == pytest.approx(1.0, abs=1e-4)
+    assert abs(seg.offset) < 5e-4
+    assert len(seg.clusters) == 2 and seg.clusters[0] > seg.clusters[1]
+    above = big[big[:, 2] > SegmentationSettings().table_margin + 0.001]
+    assert seg.clusters[0] == pytest.approx(len(above), rel=0.02)
+    np.testing.assert_allclose(seg.object_points.mean(axis=0)[:2], big.mean(axis=0)[:2], atol=0.003)
+
+
+def test_segmentation_of_an_empty_cloud_or_a_bare_table_is_an_error():
+    rng = np.random.default_rng(1)
+    with pytest.raises(SegmentationError, match="no table in view"):
+        segment(np.zeros((0, 3)))
+    with pytest.raises(SegmentationError, match="no object on the table"):
+        segment(_plane(rng))
+    outside = _sphere_cap(rng, (0.6, 0.0, 0.04), 0.04)  # beyond the workspace
+    with pytest.raises(SegmentationError, match="no object on the table"):
+        segment(np.vstack([_plane(rng), outside]))
+
+
+def _seg(points):
+    return Segmentation(object_points=points, normal=UP, offset=0.0, table_points=1000, clusters=(len(points),))
+
+
+CAMERA = (-0.5, 0.0, 0.5)
+
+
+def _seen(points, normals, camera=CAMERA):
+    """The points whose surface faces the camera (the back is never seen), above 6 mm."""
+    camera = np.asarray(camera)
+    facing = np.sum((camera - points) * normals, axis=1) > 0
+    return points[facing & (points[:, 2] > 0.006)]
+
+
+def test_fit_of_a_half_seen_upright_cylinder():
+    rng = np.random.default_rng(2)
+    r, h, c = 0.03, 0.12, np.array([0.02, -0.01])
+    theta = rng.uniform(0, 2 * np.pi, 8000)
+    z = rng.uniform(0, h, 8000)
+    wall = np.column_stack([c[0] + r * np.cos(theta), c[1] + r * np.sin(theta), z])
+    n_wall = np.column_stack([np.cos(theta), np.sin(theta), np.zeros_like(z)])
+    rho, phi = r * np.sqrt(rng.uniform(0, 1, 2000)), rng.uniform(0, 2 * np.pi, 2000)
+    top = np.column_stack([c[0] + rho * np.cos(phi), c[1] + rho * np.sin(phi), np.full(2000, h)])
+    pts = np.vstack([_seen(wall, n_wall), top])
+    pts = pts + rng.normal(0.0, 0.001, pts.shape)
+    fit = fit_cloud(_seg(pts)).fit
+    best = fit.best
+    assert best.kind == "cylinder"
+    assert best.sizes["diameter"] == pytest.approx(2 * r, abs=0.003)
+    assert best.sizes["height"] == pytest.approx(h, abs=0.008)
+    np.testing.assert_allclose(best.pose.position[:2], c, atol=0.003)
+    assert abs(best.pose.rotation[:, 2] @ UP) == pytest.approx(1.0, abs=1e-9)  # snapped upright
+    assert 0.0005 < best.residual < 0.003  # the 1 mm noise, robustly
+
+
+def test_fit_of_a_half_seen_sphere_on_the_table():
+    rng = np.random.default_rng(3)
+    r, c = 0.035, np.array([0.0, 0.03, 0.035])
+    v = rng.normal(size=(12000, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    pts = _seen(c + r * v, v)
+    pts = pts + rng.normal(0.0, 0.001, pts.shape)
+    best = fit_cloud(_seg(pts)).fit.best
+    assert best.kind == "sphere"
+    assert best.sizes["diameter"] == pytest.approx(2 * r, abs=0.003)
+    np.testing.assert_allclose(best.pose.position, c, atol=0.003)
+
+
+def test_fit_of_a_flat_box_seen_from_one_side():
+    rng = np.random.default_rng(4)
+    half = np.array([0.06, 0.04, 0.0125])  # 12 x 8 x 2.5 cm lying flat, its centre 1.25 cm up
+    faces = []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            p = rng.uniform(-1, 1, (5000, 3)) * half
+            p[:, axis] = sign * half[axis]
+            n = np.zeros((5000, 3))
+            n[:, axis] = sign
+            faces.append((p + [0.0, 0.0, half[2]], n))
+    pts = np.vstack([_seen(p, n) for p, n in faces])
+    pts = pts + rng.normal(0.0, 0.001, pts.shape)
+    best = fit_cloud(_seg(pts)).fit.best
+    assert best.kind == "box"
+    assert best.sizes["thickness"] == pytest.approx(0.025, abs=0.004)
+    assert sorted([best.sizes["width"], best.sizes["length"]]) == pytest.approx([0.08, 0.12], abs=0.005)
+
+
+def test_two_touching_objects_are_one_cluster_and_fit_as_one():
+    a = object_from_template(Sphere(diameter=0.06, pose=Pose((0.0, -0.03, 0.03))))
+    b = object_from_template(Sphere(diameter=0.06, pose=Pose((0.0, 0.03, 0.03))))
+    cam = DepthCamera(width=424, height=240)
+    cloud = cam.points(cam.capture(camera_scene([a, b]), DepthNoise(), seed=0))
+    seg = segment(cloud)
+    assert len(seg.clusters) == 1  # they touch: one cluster
+    spread = np.ptp(seg.object_points[:, 1])
+    assert spread > 0.1  # both spheres' points
+    best = fit_cloud(seg).fit.best
+    assert best.kind != "sphere" or best.sizes["diameter"] > 0.09  # not one 6 cm ball
+
+
+def test_pipeline_trial_end_to_end():
+    from vmgrasp.sweeps.pipeline import run_trial
+
+    trial = run_trial("ycb_apple", seed=3)
+    assert trial.stage == "execution"
+    assert trial.success, trial.outcome.reason
+    assert trial.template.kind == "sphere"
+    assert trial.fit_errors.centre < 0.005
+    assert abs(trial.fit_errors.sizes["diameter"]) < 0.008
+    assert trial.outcome.height_gained > 0.09
+    again = run_trial("ycb_apple", seed=3)
+    assert again.yaw == trial.yaw and again.outcome.height_gained == pytest.approx(trial.outcome.height_gained)
+
+
+def test_pipeline_trial_on_the_ground_truth_skips_perception():
+    import dataclasses
+
+    from vmgrasp.objects import fit_template, load
+    from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
+
+    truth = dataclasses.replace(PipelineSettings(), ground_truth=True)
+    trial = run_trial("ycb_gelatin_box", seed=2, settings=truth)
+    seen = run_trial("ycb_gelatin_box", seed=2)
+    assert trial.pose == seen.pose  # the same scene
+    assert trial.stage == "execution" and trial.cloud_points == 0 and trial.fit_errors is None
+    mesh_fit = fit_template(load("ycb_gelatin_box").mesh()).best
+    assert trial.template.kind == mesh_fit.kind and trial.template.sizes == mesh_fit.sizes
+
+
+def test_pipeline_trial_with_the_object_outside_the_view_is_a_segmentation_failure():
+    import dataclasses
+
+    from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
+
+    far = PipelineSettings()
+    far = dataclasses.replace(far, segmentation=dataclasses.replace(far.segmentation, centre=(0.45, 0.3)))
+    trial = run_trial("ycb_apple", seed=0, settings=far)
+    assert trial.stage == "segmentation"
+    assert trial.outcome.status == "failure"
+    assert trial.outcome.reason.startswith("segmentation: ")
+    assert trial.template is None and trial.fit_errors is None
+
+
+def test_pipeline_command_prints_one_json_object_and_refuses_bad_input(tmp_path):
+    png = tmp_path / "trial.png"
+    r = subprocess.run([sys.executable, "-m", "vmgrasp", "pipeline", "ycb_gelatin_box", "--seed", "1", "--json",
+                        "--png", str(png)], capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    out = json.loads(r.stdout)
+    for key in ("success", "status", "reason", "template", "fit_errors", "stage"):
+        assert key in out
+    assert out["template"]["kind"] == "box"
+    for args, message in ((["no_such_object"], "error: unknown object"), (["ycb_apple", "--yaw", "nan"], "--yaw"),
+                          (["ycb_apple", "--template", "cone"], "unknown template kind"),
+                          (["ycb_apple", "--png", str(tmp_path / "no" / "x.png")], "error: ")):  # fmt: skip
+        r = subprocess.run([sys.executable, "-m", "vmgrasp", "pipeline", *args], capture_output=True, text=True,
+                           timeout=120)  # fmt: skip
+        assert r.returncode == 2, (args, r.stdout, r.stderr)
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], lines
+        assert "Traceback" not in r.stderr
+    assert not (tmp_path / "no").exists()

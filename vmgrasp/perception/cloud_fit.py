@@ -1,0 +1,262 @@
+"""Fit a template to a partial point cloud: one view of an object on a table.
+
+A single view never sees the object's back, so the fit leans on the one prior a tabletop
+scene gives for free: the object stands on the table plane. In two steps:
+
+1. **Kind and rough pose: the everyday-objects rule on the completed cloud.** Every
+   visible point is joined by its shadow on the table plane (what lies below a seen
+   surface down to the table is taken as object), and the convex hull of the points and
+   their shadows is fitted as a mesh (:func:`vmgrasp.objects.fit_template`): the kinds,
+   their ranking and scores, the held part and the axes, exactly as for a mesh. From
+   above, the hull recovers the footprint of an object whose top is seen; only the part
+   hidden behind it is missing.
+2. **Sizes from the visible surface, robustly.** Each candidate is refitted to the visible
+   points by least squares with a soft-L1 loss (``scipy.optimize.least_squares``, scale
+   ``loss_scale``: outliers and flying pixels weigh little), starting from step 1:
+
+   * cylinder: an axis within ``upright_angle`` of the table's normal is snapped to it
+     (objects stand upright), any other is laid parallel to the table; the circle of the
+     section is fitted to the wall of the held band (less ``end_margin`` at each end)
+     projected along the axis: the farthest point in each of ``angular_bins`` directions
+     about the current centre, ``iterations`` times, the radius then the median over a
+     thin ``shell`` about that circle (unbiased by noise). The arc seen fixes the radius, so
+     the hidden back does not shrink it, and a top face seen inside the wall does not
+     pull it in. Where that circle is wider than the hull's section, the hull's section
+     stays: the circle through a flattened bottle's wide face is wider than the bottle is
+     thick (the mustard bottle, 5.8 cm thick, fits 8-10 cm circles at some yaws), and the
+     hull, whose top is seen whole, is short only of the unseen back.
+   * sphere: centre and radius fitted to all points.
+   * box: the hull's axes; its faces at the ``box_percentile`` and 100 - ``box_percentile``
+     percentiles of the points and their shadows along each axis (a top face seen whole
+     spans the footprint; the table is the bottom), not at the noise's extremes.
+
+   A candidate's ``residual`` becomes the RMS distance [m] of the visible points to the
+   refitted surface, its graspability is checked again, and the ranking (step 1's scores)
+   is kept, but for one case:
+3. **A ball is a ball.** A graspable sphere that fits the visible points within
+   ``sphere_rms`` (about the depth noise) goes first. The shadows give a ball's completed
+   hull vertical walls below its equator, so the hull alone can rank a cylinder above it
+   (a racquetball at some yaws); the visible surface of a ball lies on a sphere to within
+   the noise, and a cylinder's or a box's does not.
+
+The sizes of a partial view are biased (a sphere seen from one side, a box's hidden
+depth); the planner's tolerance absorbs that, and the pipeline's report measures the fit
+errors against the ground truth (which the fit never sees).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from vmgrasp.errors import TemplateError
+from vmgrasp.objects import TemplateCandidate, TemplateFit, fit_template
+from vmgrasp.objects.fit import make_candidate
+from vmgrasp.perception.segmentation import Segmentation, SegmentationError
+
+
+@dataclass(frozen=True)
+class CloudFitSettings:
+    """The partial-cloud fit's numbers (module docstring).
+
+    Attributes:
+        upright_angle: [deg] a cylinder axis within this of the table normal is snapped to it.
+        loss_scale: [m] the soft-L1 loss's scale (about the depth noise).
+        min_points: fewest object points a fit accepts.
+        end_margin: [m] a cylinder's section is fitted to its held band less this at each
+            end (not its top face, not the points next to the table).
+        angular_bins: directions about the current centre; the section's wall is the
+            farthest point in each (the seen arc of the silhouette, not a top face seen inside it).
+        iterations: section refits, each about the last one's centre.
+        box_percentile: [%] a box's faces lie at this percentile of the points and their
+            shadows along each of its axes, and at 100 minus it.
+        hull_caps_circle: a cylinder's circle wider than the hull's section gives way to
+            the hull's (False: the circle always; chosen in benchmarks/tune_pipeline.py).
+        sphere_rms: [m] a graspable sphere fitting the visible points within this RMS
+            distance is chosen whatever the hull's ranking (0: never; about the depth noise).
+        shell: [m] the radius is the median distance of the band's points within this of
+            the fitted circle (the farthest point of a direction is biased out by the noise).
+    """
+
+    upright_angle: float = 30.0
+    loss_scale: float = 0.002
+    min_points: int = 50
+    end_margin: float = 0.01
+    angular_bins: int = 72
+    iterations: int = 3
+    shell: float = 0.004
+    box_percentile: float = 0.5
+    hull_caps_circle: bool = True
+    sphere_rms: float = 0.002
+
+
+@dataclass(frozen=True, eq=False)
+class CloudFit:
+    """The result of :func:`fit_cloud`.
+
+    Attributes:
+        fit: the candidates, refitted, in the world frame (best first).
+        hull_vertices: (N, 3) [m] the completed cloud's convex hull, in the world.
+        hull_faces: (M, 3) its triangles.
+        points: how many visible points were fitted.
+    """
+
+    fit: TemplateFit
+    hull_vertices: np.ndarray
+    hull_faces: np.ndarray
+    points: int
+
+    @property
+    def best(self) -> TemplateCandidate:
+        """The chosen candidate."""
+        return self.fit.best
+
+
+def completed_cloud(seg: Segmentation) -> np.ndarray:
+    """The object's points and their shadows on the table plane [m] (2N, 3)."""
+    pts = seg.object_points
+    return np.vstack([pts, pts - seg.height(pts)[:, None] * seg.normal[None, :]])
+
+
+def fit_cloud(seg: Segmentation, *, kind: str | None = None, settings: CloudFitSettings | None = None) -> CloudFit:
+    """Fit the three templates to a segmented object's points (module docstring).
+
+    Args:
+        seg: the segmentation (the object's points and the table plane, world frame).
+        kind: force this template kind.
+        settings: the fit's numbers.
+
+    Raises:
+        SegmentationError: too few points to fit.
+        TemplateError: the completed cloud is degenerate (flat or collapsed).
+    """
+    import trimesh
+
+    s = settings or CloudFitSettings()
+    pts = np.asarray(seg.object_points, dtype=float)
+    if len(pts) < s.min_points:
+        raise SegmentationError(f"the object has {len(pts)} points, too few to fit a template")
+    hull = trimesh.convex.convex_hull(completed_cloud(seg))
+    fit = fit_template(hull, kind=kind)
+    refined = [_refined(c, pts, seg, s) for c in fit.candidates]
+    if kind is None and s.sphere_rms > 0:
+        refined = _sphere_first(refined, s.sphere_rms)
+    return CloudFit(
+        fit=dataclasses.replace(fit, best=refined[0], candidates=tuple(refined)),
+        hull_vertices=np.asarray(hull.vertices),
+        hull_faces=np.asarray(hull.faces),
+        points=len(pts),
+    )
+
+
+def _sphere_first(cands: list[TemplateCandidate], rms: float) -> list[TemplateCandidate]:
+    """The candidates with a graspable sphere that fits the visible points within ``rms``
+    moved to the front (step 3 of the module docstring)."""
+    for k, c in enumerate(cands):
+        if c.kind == "sphere" and c.graspable and c.residual <= rms and k > 0:
+            return [c, *cands[:k], *cands[k + 1 :]]
+    return cands
+
+
+def _refined(c: TemplateCandidate, pts: np.ndarray, seg: Segmentation, s: CloudFitSettings) -> TemplateCandidate:
+    rot = c.pose.rotation
+    centre = np.asarray(c.pose.position, dtype=float)
+    why = c.reason.split("; residual")[0] + "; refitted to the visible points"
+    if c.kind == "sphere":
+        centre, radius = _fit_sphere(pts, centre, c.sizes["diameter"] / 2, s.loss_scale)
+        res = np.linalg.norm(pts - centre, axis=1) - radius
+        sizes = {"diameter": 2 * radius}
+    elif c.kind == "cylinder":
+        axis = rot[:, 2]
+        up = seg.normal
+        if abs(axis @ up) >= np.cos(np.radians(s.upright_angle)):
+            axis = up.copy()
+        else:
+            axis = axis - (axis @ up) * up
+            axis /= np.linalg.norm(axis)
+        half = c.sizes["height"] / 2
+        along = (pts - centre) @ axis
+        band = pts[(along >= -half + s.end_margin) & (along <= half - s.end_margin)]
+        if len(band) < s.min_points:
+            band = pts[np.abs(along) <= half]
+        if len(band) < s.min_points:
+            band = pts
+        u = np.cross(axis, rot[:, 0]) if abs(axis @ rot[:, 0]) < 0.9 else np.cross(axis, rot[:, 1])
+        u /= np.linalg.norm(u)
+        v = np.cross(axis, u)
+        flat = np.column_stack([(band - centre) @ u, (band - centre) @ v])
+        (cu, cv), radius = np.zeros(2), c.sizes["diameter"] / 2
+        for _ in range(s.iterations):
+            wall = _silhouette(flat, np.array([cu, cv]), s.angular_bins)
+            (cu, cv), radius = _fit_circle(wall, np.array([cu, cv]), radius, s.loss_scale)
+        dist = np.linalg.norm(flat - [cu, cv], axis=1)
+        shell = np.abs(dist - radius) <= s.shell
+        if np.count_nonzero(shell) >= s.min_points:
+            radius = float(np.median(dist[shell]))  # the silhouette's farthest points carry the noise's tail
+        if radius <= c.sizes["diameter"] / 2 or not s.hull_caps_circle:
+            centre = centre + cu * u + cv * v
+        else:  # a flattened section seen across its wide face: the hull's section is nearer its thickness
+            radius = c.sizes["diameter"] / 2
+        rel = pts - centre
+        along = rel @ axis
+        radial = np.linalg.norm(rel - np.outer(along, axis), axis=1)
+        q = np.column_stack([radial - radius, np.abs(along) - half])  # distance to the capped cylinder
+        res = (np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0))[np.abs(along) <= half]
+        rot = np.column_stack([u, v, axis])
+        sizes = {"diameter": 2 * radius, "height": c.sizes["height"]}
+    else:
+        # the hull's box has the noise's extremes in its extents: robust ones from the points and their shadows
+        local = (completed_cloud(seg) - centre) @ rot
+        lo, hi = np.percentile(local, [s.box_percentile, 100 - s.box_percentile], axis=0)
+        centre = centre + rot @ ((lo + hi) / 2)
+        half = (hi - lo) / 2
+        res = _box_distance((pts - centre) @ rot, half)
+        sizes = {"width": 2 * half[0], "length": 2 * half[1], "thickness": 2 * half[2]}
+    rms = float(np.sqrt(np.mean(res**2))) if len(res) else 0.0
+    return make_candidate(c.kind, sizes, centre, rot, c.score, rms, c.coverage, why)
+
+
+def _silhouette(xy: np.ndarray, centre: np.ndarray, bins: int) -> np.ndarray:
+    """The farthest point from ``centre`` in each of ``bins`` directions (empty ones skipped)."""
+    rel = xy - centre
+    angle = np.floor((np.arctan2(rel[:, 1], rel[:, 0]) + np.pi) / (2 * np.pi) * bins).astype(int) % bins
+    radius = np.linalg.norm(rel, axis=1)
+    order = np.lexsort((-radius, angle))
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = angle[order][1:] != angle[order][:-1]
+    wall = xy[order[first]]
+    return wall if len(wall) >= 3 else xy
+
+
+def _fit_circle(xy: np.ndarray, c0: np.ndarray, r0: float, scale: float) -> tuple[np.ndarray, float]:
+    from scipy.optimize import least_squares
+
+    def residual(x: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(xy - x[:2], axis=1) - x[2]
+
+    sol = least_squares(residual, np.array([c0[0], c0[1], max(r0, 1e-3)]), loss="soft_l1", f_scale=scale)
+    if not (np.all(np.isfinite(sol.x)) and sol.x[2] > 0):
+        raise TemplateError("the circle fit to the cloud diverged")
+    return sol.x[:2], float(sol.x[2])
+
+
+def _fit_sphere(pts: np.ndarray, c0: np.ndarray, r0: float, scale: float) -> tuple[np.ndarray, float]:
+    from scipy.optimize import least_squares
+
+    def residual(x: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(pts - x[:3], axis=1) - x[3]
+
+    sol = least_squares(residual, np.array([*c0, max(r0, 1e-3)]), loss="soft_l1", f_scale=scale)
+    if not (np.all(np.isfinite(sol.x)) and sol.x[3] > 0):
+        raise TemplateError("the sphere fit to the cloud diverged")
+    return sol.x[:3], float(sol.x[3])
+
+
+def _box_distance(local: np.ndarray, half: np.ndarray) -> np.ndarray:
+    """Distance of points (box frame) to the box's surface [m]."""
+    q = np.abs(local) - half
+    outside = np.linalg.norm(np.maximum(q, 0.0), axis=1)
+    inside = np.minimum(np.max(q, axis=1), 0.0)
+    return outside + inside
