@@ -99,7 +99,10 @@ def test_pipeline_recording_holds_what_the_camera_saw_and_the_execution(tmp_path
     path = record_pipeline(trial, trace, tmp_path / "trial.rrd")
     chunks = list(chunk.RrdReader(str(path)).store().stream())
     entities = _entities(chunks)
-    assert {"/world/camera", "/world/camera/depth", "/world/cloud", "/world/segmented", "/world/seen_hull",
-            "/world/template", "/pipeline", "/outcome", "/world/object"} <= entities  # fmt: skip
+    expected = {"/world/camera", "/world/camera/depth", "/world/cloud", "/world/segmented", "/world/seen_hull",
+                "/world/template", "/pipeline", "/outcome", "/world/object", "/plan/joints/rh_FFJ3"}  # fmt: skip
+    assert expected <= entities
+    q = np.array(_column(chunks, "/plan/joints/rh_FFJ3", "Scalars:scalars")).ravel()
+    np.testing.assert_allclose(q, trace.plan.q[:, trace.plan.joint_names.index("rh_FFJ3")])
     points = np.array(_column(chunks, "/world/segmented", "Points3D:positions", static=True)).reshape(-1, 3)
     np.testing.assert_allclose(points, trace.segmentation.object_points.astype(np.float32), atol=1e-6)

@@ -153,12 +153,15 @@ def write_report(
     paper = {p.name: p for p in PAPER_OBJECTS}
     ok = sum(r["success"] == "1" for r in rows)
     protocol = rows[0]["protocol"] if rows else "lift"
+    times = [float(r["seconds"]) for r in rows if r.get("seconds")]
+    compute, median = float(sum(times)), float(np.median(times)) if times else 0.0
     lines = [
         "# Pipeline: depth camera to grasp",
         "",
         f"vmgrasp {__version__}, MuJoCo {mujoco.__version__}; seed {seed} (trial t seeded {seed} x 1000 + t); "
         f"{protocol} protocol; written {datetime.date.today().isoformat()}; this invocation {wall_time:.0f} s "
-        "(a resumed run counts only its own part).",
+        f"(a resumed run counts only its own part); the trials' own times sum to {compute:.0f} s "
+        f"(median {median:.1f} s a trial, one core each).",
         "",
         f"Each trial: the object at a seeded random pose on a table, {STEPS[truth]}; {trials} trials per object.",
         "",

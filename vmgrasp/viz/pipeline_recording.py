@@ -7,6 +7,7 @@ Entity paths (besides the execution's, vmgrasp.viz.execution_recording):
     world/segmented              the object's points (green)
     world/seen_hull              the completed cloud's hull the placement checked against
     world/template               the fitted template, as planned for
+    plan/joints/<joint>          the plan's joint trajectory q(t) [rad], on the timeline ``plan_time``
     pipeline                     the trial's summary as text
 """
 
@@ -51,6 +52,11 @@ def _write(rec: rr.RecordingStream, trial: PipelineTrial, trace: PipelineTrace) 
     template = trial.placement.template if trial.placement is not None else None
     if template is not None:
         _log_template(rec, template)
+    if trace.plan is not None:
+        plan = trace.plan
+        times = rr.TimeColumn("plan_time", duration=np.asarray(plan.times, dtype=float))
+        for j, name in enumerate(plan.joint_names):
+            rec.send_columns(f"plan/joints/{name}", indexes=[times], columns=rr.Scalars.columns(scalars=plan.q[:, j]))
     rec.log("pipeline", rr.TextDocument(json.dumps(trial.to_dict(), indent=1)), static=True)
     if trace.execution is not None:
         log_execution(rec, trace.execution)
