@@ -1,6 +1,6 @@
 """Lift and shake6 outcomes of the nine matched objects (template = object).
 
-Run: python benchmarks/matched_objects.py [lift|shake6] [NAME=VALUE ...]
+Run: python benchmarks/matched_objects.py [lift|shake6] [NAME=VALUE ...] [--planner vmc|interp]
 Plans each template with the defaults (or the given parameter overrides), executes it
 on the object that matches it exactly, and prints one line per case.
 """
@@ -21,19 +21,26 @@ TEMPLATES = (
 )
 
 
-def main(protocol: str, overrides: dict[str, float]) -> None:
+def main(protocol: str, overrides: dict[str, float], planner: str = "vmc") -> None:
     start = time.perf_counter()
     passed = 0
     for template in TEMPLATES:
-        plan = vmgrasp.plan(template, overrides=overrides)
+        plan = vmgrasp.plan(template, overrides=overrides, planner=planner)
         outcome = evaluate(plan, protocol=protocol)
         passed += outcome.success
         sizes = ", ".join(f"{k} {v * 100:g} cm" for k, v in template.sizes.items())
         extra = f" pushes {outcome.shakes_passed}/6" if outcome.shakes_passed is not None else ""
         forces = " ".join(f"{f} {n:.1f}" for f, n in outcome.normal_force.items())
         print(f"{template.kind:<9} {sizes:<45} {outcome.status:<8}{extra} normal force [N]: {forces} {outcome.reason}")
-    print(f"{passed}/{len(TEMPLATES)} succeeded under {protocol} in {time.perf_counter() - start:.0f} s")
+    print(f"{passed}/{len(TEMPLATES)} succeeded under {protocol} with planner {planner} "
+          f"in {time.perf_counter() - start:.0f} s")  # fmt: skip
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "lift", param_overrides(sys.argv[2:]))
+    args = sys.argv[1:]
+    planner = "vmc"
+    if "--planner" in args:
+        k = args.index("--planner")
+        planner = args[k + 1]
+        del args[k : k + 2]
+    main(args[0] if args else "lift", param_overrides(args[1:]), planner)

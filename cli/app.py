@@ -25,6 +25,7 @@ from vmgrasp.cli.options import (
     Orientation,
     OutOpt,
     ParamOpt,
+    PlannerOpt,
     Position,
     PregraspFileOpt,
     PregraspOpt,
@@ -37,7 +38,7 @@ from vmgrasp.cli.options import (
     spawn_viewer,
 )
 from vmgrasp.cli.pipeline_commands import pipeline_app
-from vmgrasp.cli.sweep_command import sweep_command
+from vmgrasp.cli.sweep_command import compare_command, sweep_command
 from vmgrasp.errors import VmgraspError
 from vmgrasp.templates import TEMPLATE_KINDS, Template
 
@@ -57,6 +58,7 @@ app.add_typer(export_app, name="export-mjcf")
 app.add_typer(objects_app, name="objects")
 app.add_typer(pipeline_app, name="pipeline")
 app.command("sweep")(sweep_command)
+app.command("compare")(compare_command)
 
 def _template(kind: str, position: str, orientation: str, sizes: dict[str, float]) -> Template:
     from vmgrasp.poses import Pose, parse_orientation, parse_vector
@@ -117,6 +119,7 @@ def _plan(
     sizes: dict[str, float],
     *,
     grasp: GraspOpt = None,
+    planner: PlannerOpt = "vmc",
     position: Position = "0,0,0",
     orientation: Orientation = "1,0,0,0",
     param: ParamOpt = None,
@@ -130,20 +133,26 @@ def _plan(
     view: ViewOpt = False,
 ) -> None:
     check_parent(out, rrd)
+    from vmgrasp.plan_file import PLANNERS
+
+    if planner not in PLANNERS:
+        from vmgrasp.errors import UnknownNameError
+
+        raise UnknownNameError("planner", planner, PLANNERS)
     template, grasp_name, overrides, config = _planning_inputs(
         kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file
     )
     if evaluate:
         check_protocol(protocol)
-    _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol, view)
+    _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol, view, planner)
 
 
 def _run_plan(template, grasp_name, params, overrides, config, out, rrd, as_json, evaluate=False,
-              protocol="lift", view=False) -> None:  # fmt: skip
+              protocol="lift", view=False, planner="vmc") -> None:  # fmt: skip
     from vmgrasp.cli.summary import plan_summary, render_outcome, render_summary
     from vmgrasp.planning import plan_run
 
-    run = plan_run(template, grasp=grasp_name, params=params, overrides=overrides, pregrasp=config)
+    run = plan_run(template, grasp=grasp_name, params=params, overrides=overrides, pregrasp=config, planner=planner)
     result = run.plan
     if view and rrd is None:
         rrd = scratch_recording(f"plan-{template.kind}")
@@ -304,7 +313,7 @@ def replan_command(
     rrd: RrdOpt = None,
     json_: JsonOpt = False,
 ) -> None:
-    """Plan again from a plan file alone: its template, grasp type, parameters and pre-grasp."""
+    """Plan again from a plan file alone: its template, grasp type, parameters, pre-grasp and planner."""
     from vmgrasp.plan_file import Plan
     from vmgrasp.planning.planner import recorded_inputs
 
@@ -313,7 +322,7 @@ def replan_command(
     entry, config = recorded_inputs(loaded, str(plan_file))
     if config is None and not json_:
         typer.echo("note: the file records no pre-grasp (written before it was recorded); using the defaults")
-    _run_plan(loaded.template, entry.name, loaded.params, None, config, out, rrd, json_)
+    _run_plan(loaded.template, entry.name, loaded.params, None, config, out, rrd, json_, planner=loaded.planner)
 
 
 @app.command("grasps")

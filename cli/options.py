@@ -29,6 +29,11 @@ PregraspFileOpt = Annotated[
     Path | None, typer.Option("--pregrasp-file", help="TOML file of pre-grasp fields to override.")
 ]
 GraspOpt = Annotated[str | None, typer.Option("--grasp", help="Grasp type (default: the template kind's).")]
+PlannerOpt = Annotated[
+    str,
+    typer.Option("--planner", help="vmc (the virtual-mechanism closure) or interp (its ablation: the same final "
+                 "posture by straight joint interpolation over the same time)."),  # fmt: skip
+]
 OutOpt = Annotated[Path | None, typer.Option("--out", "-o", help="Write the plan (JSON) to this file.")]
 RrdOpt = Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the plan to this file.")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")]

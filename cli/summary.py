@@ -13,6 +13,7 @@ def plan_summary(plan: Plan) -> dict[str, Any]:
     d = plan.diagnostics
     return {
         "grasp": plan.grasp,
+        "planner": plan.planner,
         "template": plan.template.to_dict(),
         "settled": d.settled,
         "closure_time_s": round(d.closure_time, 3),
@@ -30,7 +31,8 @@ def render_summary(summary: dict[str, Any]) -> str:
     t = summary["template"]
     sizes = ", ".join(f"{k} {v * 100:.1f} cm" for k, v in t.items() if k not in ("kind", "position", "quaternion"))
     lines = [
-        f"grasp: {summary['grasp']} on {t['kind']} ({sizes})",
+        f"grasp: {summary['grasp']} on {t['kind']} ({sizes})"
+        + ("" if summary.get("planner", "vmc") == "vmc" else f", planner {summary['planner']}"),
         f"closure: {summary['closure_time_s']:.2f} s simulated"
         + ("" if summary["settled"] else " (time limit reached before settling)")
         + f", computed in {summary['compute_time_s']:.2f} s, {summary['samples']} samples",

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from vmgrasp.cli.options import ProtocolOpt, check_out_folder
+from vmgrasp.cli.options import PlannerOpt, ProtocolOpt, check_out_folder
 
 
 def sweep_command(
@@ -18,6 +18,7 @@ def sweep_command(
     workers: Annotated[int, typer.Option(help="Rollout threads.")] = 2,
     quick: Annotated[bool, typer.Option("--quick", help="A reduced grid, well under a minute.")] = False,
     seed: Annotated[int, typer.Option(help="Seed of the size sweep's placement jitter.")] = 0,
+    planner: PlannerOpt = "vmc",
 ) -> None:
     """Robustness sweeps: object size, pose errors and parameter changes.
 
@@ -27,9 +28,14 @@ def sweep_command(
     import time
 
     from vmgrasp.cli.progress import ResumableProgress
+    from vmgrasp.plan_file import PLANNERS
     from vmgrasp.sweeps import sweep
     from vmgrasp.sweeps.runner import check_workers
 
+    if planner not in PLANNERS:
+        from vmgrasp.errors import UnknownNameError
+
+        raise UnknownNameError("planner", planner, PLANNERS)
     check_out_folder(out)
     check_workers(workers)
     start: list[tuple[float, int]] = []
@@ -45,7 +51,7 @@ def sweep_command(
             progress.update(done, total, rate)
 
         result = sweep(which, out, grasp_names=tuple(grasp) if grasp else None, protocol=protocol,
-                       workers=workers, quick=quick, seed=seed, on_progress=update)  # fmt: skip
+                       workers=workers, quick=quick, seed=seed, on_progress=update, planner=planner)  # fmt: skip
     _print_sweep_summary(result)
 
 
@@ -78,3 +84,30 @@ def _print_sweep_summary(result) -> None:
     for chart in (result.size_chart, result.pose_chart):
         if chart is not None:
             typer.echo(f"chart: {chart}")
+
+
+def compare_command(
+    which: Annotated[str, typer.Argument(help="pose, size or all (pose and size).")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder (one sweep per planner, comparison.*).")],
+    planner: Annotated[
+        list[str] | None, typer.Option("--planner", help="Planners to compare (repeatable; default: vmc and interp).")
+    ] = None,
+    protocol: ProtocolOpt = "lift",
+    workers: Annotated[int, typer.Option(help="Rollout threads.")] = 2,
+    quick: Annotated[bool, typer.Option("--quick", help="The sweeps' reduced grid.")] = False,
+    seed: Annotated[int, typer.Option(help="Seed of the size sweep's placement jitter.")] = 0,
+) -> None:
+    """Run the same sweep grid for each planner (DIR/<planner>/, resumable) and compare their
+    succeeding intervals per combination: comparison.csv, comparison.md, comparison.png."""
+    from vmgrasp.cli.progress import ResumableProgress
+    from vmgrasp.sweeps.compare import compare
+    from vmgrasp.sweeps.runner import check_workers
+
+    check_out_folder(out)
+    check_workers(workers)
+    planners = tuple(planner) if planner else ("vmc", "interp")
+    with ResumableProgress(f"compare {which}", out, "trials") as progress:
+        paths = compare(which, out, planners=planners, protocol=protocol, workers=workers, quick=quick, seed=seed,
+                        on_progress=lambda done, total: progress.update(done, total, ""))  # fmt: skip
+    for path in paths:
+        typer.echo(f"written: {path}")

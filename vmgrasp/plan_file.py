@@ -20,6 +20,10 @@ from vmgrasp.poses import Pose
 from vmgrasp.templates import Template
 
 FORMAT = "vmgrasp.plan/1"
+
+PLANNERS = ("vmc", "interp")
+"""What can make a plan's q(t): the virtual-mechanism closure, and its straight-interpolation
+ablation (vmgrasp.planning.interp)."""
 """The plan file format this version writes and reads."""
 
 
@@ -40,6 +44,9 @@ class Plan:
         pregrasp: the pre-grasp configuration it was planned with (its JSON form, field
             name -> value; see vmgrasp.grasps), or None for files written before it was
             recorded.
+        planner: what made q(t) (PLANNERS): "vmc", the virtual-mechanism closure (files
+            written before this field was recorded are "vmc"); "interp", the ablation that
+            reaches the VMC plan's final posture by straight joint-space interpolation.
     """
 
     hand: str
@@ -52,6 +59,7 @@ class Plan:
     params: Params
     diagnostics: Diagnostics
     pregrasp: dict[str, Any] | None = None
+    planner: str = "vmc"
 
     def j0(self) -> dict[str, np.ndarray]:
         """J0 = J1 + J2 [rad] per coupled finger, the real hand's commands."""
@@ -87,6 +95,7 @@ class Plan:
             "mujoco_version": mujoco.__version__,
             "hand": self.hand,
             "grasp": self.grasp,
+            "planner": self.planner,
             "template": self.template.to_dict(),
             "palm_pose": {"position": list(self.palm_pose.position), "quaternion": list(self.palm_pose.quaternion)},
             "joint_names": list(self.joint_names),
@@ -157,6 +166,9 @@ class Plan:
             raise fail(f"hand must be {HAND_NAME!r}, got {data['hand']!r}")
         if not isinstance(data["grasp"], str) or not data["grasp"]:
             raise fail(f"grasp must be a grasp type's name, got {data['grasp']!r}")
+        planner = data.get("planner", "vmc")
+        if planner not in PLANNERS:
+            raise fail(f"planner must be one of {', '.join(PLANNERS)}, got {_short(planner)}")
         pregrasp = data.get("pregrasp")
         if pregrasp is not None and not isinstance(pregrasp, dict):
             raise fail("pregrasp must be an object (field name -> value)")
@@ -200,6 +212,7 @@ class Plan:
             params=params,
             diagnostics=diagnostics,
             pregrasp=pregrasp,
+            planner=planner,
         )
 
 

@@ -43,6 +43,7 @@ PLAN_SCHEMA: dict[str, Any] = {
         "mujoco_version": {"type": "string", "maxLength": 64},
         "hand": {"type": "string", "maxLength": 64},
         "grasp": {"type": "string", "minLength": 1, "maxLength": 64},
+        "planner": {"type": "string", "maxLength": 64},
         "template": {
             "type": "object",
             "required": ["kind", "position", "quaternion"],

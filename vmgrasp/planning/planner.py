@@ -14,12 +14,12 @@ from mujoco import rollout
 
 from vmgrasp import grasps
 from vmgrasp.diagnostics import Diagnostics
-from vmgrasp.errors import PlanningError
+from vmgrasp.errors import PlanningError, UnknownNameError
 from vmgrasp.grasps import GraspType, PregraspConfig
 from vmgrasp.hand import HAND_NAME, JOINT_NAMES
 from vmgrasp.mujoco_warnings import captured_warnings
 from vmgrasp.params import Params
-from vmgrasp.plan_file import Plan
+from vmgrasp.plan_file import PLANNERS, Plan
 from vmgrasp.planning.callback import virtual_forces_installed
 from vmgrasp.planning.coupled_model import CoupledModel, build_coupled_model
 from vmgrasp.planning.measure import ARRIVAL_GAP, compute_diagnostics
@@ -153,8 +153,11 @@ def plan_run(
     overrides: dict[str, float] | None = None,
     pregrasp: PregraspConfig | Mapping[str, Any] | None = None,
     backend: str = "native",
+    planner: str = "vmc",
 ) -> PlanningRun:
     """Plan, and keep the coupled model and the full trajectory (see :func:`plan`)."""
+    if planner not in PLANNERS:
+        raise UnknownNameError("planner", str(planner), PLANNERS)
     start = time.perf_counter()
     entry = resolve_grasp(template, grasp)
     params = resolve_params(entry, params, overrides)
@@ -179,7 +182,12 @@ def plan_run(
         diagnostics=diagnostics,
         pregrasp=coupled.config.to_dict(),
     )
-    return PlanningRun(result, coupled, traj)
+    run = PlanningRun(result, coupled, traj)
+    if planner == "interp":
+        from vmgrasp.planning.interp import interpolated
+
+        return interpolated(run, backend=backend)
+    return run
 
 
 def _check_reached(diagnostics: Diagnostics) -> None:
@@ -204,6 +212,7 @@ def plan(
     overrides: dict[str, float] | None = None,
     pregrasp: PregraspConfig | Mapping[str, Any] | None = None,
     backend: str = "native",
+    planner: str = "vmc",
 ) -> Plan:
     """Plan the closing motion of the hand for a template.
 
@@ -216,6 +225,9 @@ def plan(
         pregrasp: the pre-grasp configuration (vmgrasp.grasps), or a mapping of the
             fields to change in the grasp type's default one.
         backend: control callback implementation, "native" (compiled) or "numpy".
+        planner: "vmc" (the virtual-mechanism closure) or "interp" (its ablation: the
+            same final posture reached by straight joint interpolation over the same
+            time; vmgrasp.planning.interp).
 
     Returns:
         The plan: joint trajectory q(t) of all 24 joints, its diagnostics, and the
@@ -227,12 +239,12 @@ def plan(
             simulation that diverges.
     """
     return plan_run(template, grasp=grasp, params=params, overrides=overrides, pregrasp=pregrasp,
-                    backend=backend).plan  # fmt: skip
+                    backend=backend, planner=planner).plan  # fmt: skip
 
 
 def replan(plan_: Plan, *, backend: str = "native") -> Plan:
     """Plan again from what a plan (or its file) records: template, grasp type,
-    parameters and pre-grasp. Files written before the pre-grasp was recorded replan
+    parameters, pre-grasp and planner. Files written before the pre-grasp was recorded replan
     with the grasp type's current default pre-grasp.
 
     Raises:
@@ -240,7 +252,8 @@ def replan(plan_: Plan, *, backend: str = "native") -> Plan:
             a grasp type that does not plan for the recorded template.
     """
     entry, config = recorded_inputs(plan_)
-    return plan(plan_.template, grasp=entry.name, params=plan_.params, pregrasp=config, backend=backend)
+    return plan(plan_.template, grasp=entry.name, params=plan_.params, pregrasp=config, backend=backend,
+                planner=plan_.planner)  # fmt: skip
 
 
 def recorded_inputs(plan_: Plan, source: str = "plan") -> tuple[GraspType, PregraspConfig | None]:

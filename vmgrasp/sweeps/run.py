@@ -9,12 +9,14 @@ from pathlib import Path
 import mujoco
 
 from vmgrasp import __version__, grasps
+from vmgrasp.atomic import write_text_atomic
 from vmgrasp.errors import UnknownNameError
 from vmgrasp.execution import get_protocol
+from vmgrasp.plan_file import PLANNERS
 from vmgrasp.sweeps.plots import pose_chart, size_chart
 from vmgrasp.sweeps.report import write_report
 from vmgrasp.sweeps.runner import TrialRunner, check_workers, run_sweep
-from vmgrasp.sweeps.table import ResultsTable, SweepLock
+from vmgrasp.sweeps.table import ResultsTable, SweepError, SweepLock
 from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals, size_points
 from vmgrasp.sweeps.trials import SWEEPS, check_grasps, params_trials, pose_series, size_trials
 
@@ -29,6 +31,20 @@ class SweepOutputs:
     report: Path
 
 
+PLANNER_FILE = "planner.txt"
+"""The planner a sweep folder's trials were planned with (absent: "vmc", as before it was recorded)."""
+
+
+def _check_planner(folder: Path, planner: str, has_rows: bool) -> None:
+    """Refuse a folder whose trials another planner made; record the planner otherwise."""
+    path = folder / PLANNER_FILE
+    recorded = path.read_text().strip() if path.is_file() else ("vmc" if has_rows else None)
+    if recorded is not None and recorded != planner:
+        raise SweepError(f"{folder} holds a sweep planned with {recorded}; use another --out for planner {planner}")
+    if not path.is_file():
+        write_text_atomic(path, planner + "\n")
+
+
 def sweep(
     which: str,
     out: str | Path,
@@ -39,6 +55,7 @@ def sweep(
     quick: bool = False,
     seed: int = 0,
     on_progress: Callable[[int, int], None] | None = None,
+    planner: str = "vmc",
 ) -> SweepOutputs:
     """Run (or resume) a sweep and write results.csv, the charts and report.md into ``out``.
 
@@ -51,6 +68,8 @@ def sweep(
         quick: the reduced grid (well under a minute).
         seed: seed of the size sweep's placement jitter.
         on_progress: called with (trials done, estimated total) after each batch.
+        planner: what makes the plans: "vmc" or the "interp" ablation (a folder holds one
+            planner's sweep: PLANNER_FILE records it).
 
     Raises:
         UnknownNameError: unknown sweep, grasp type or protocol.
@@ -72,9 +91,12 @@ def sweep(
     if "params" in kinds:
         fixed += params_trials(names, quick)
     pose_grasps = names if "pose" in kinds else ()
+    if planner not in PLANNERS:
+        raise UnknownNameError("planner", str(planner), PLANNERS)
     with SweepLock(folder):
         table = ResultsTable.open(folder, protocol, seed)
-        runner = TrialRunner(protocol, seed, workers)
+        _check_planner(folder, planner, bool(table.rows))
+        runner = TrialRunner(protocol, seed, workers, planner=planner)
         run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
         order = [t.trial_id for t in fixed] + [t.trial_id for zero, steps in pose_series(pose_grasps, quick)
                                                for t in (zero, *steps)]  # fmt: skip
@@ -89,6 +111,7 @@ def sweep(
             intervals = pose_intervals(rows)
             pose_png = pose_chart(intervals, shared_ranges(intervals), folder / "pose_tolerance.png")
         versions = f"vmgrasp {__version__}, MuJoCo {mujoco.__version__}, seed {seed}"
+        versions += f", planner {planner}" if planner != "vmc" else ""
         versions += ", quick grid" if quick else ""
         report = write_report(rows, folder / "report.md", protocol=protocol, versions=versions)
     return SweepOutputs(table.path, size_png, pose_png, report)

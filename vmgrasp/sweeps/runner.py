@@ -66,6 +66,7 @@ class TrialRunner:
         overrides: parameter overrides applied to every plan (before a params trial's own).
         pregrasp: per grasp type, pre-grasp fields to change in its default configuration
             (a tuning candidate; see benchmarks/tune.py).
+        planner: what makes the plans ("vmc", or the "interp" ablation; vmgrasp.plan_file.PLANNERS).
     """
 
     def __init__(
@@ -76,8 +77,10 @@ class TrialRunner:
         *,
         overrides: Mapping[str, float] | None = None,
         pregrasp: Mapping[str, Mapping[str, Any]] | None = None,
+        planner: str = "vmc",
     ) -> None:
         self.protocol = protocol
+        self.planner = planner
         self.seed = seed
         self.workers = workers
         self.overrides = dict(overrides or {})
@@ -91,7 +94,8 @@ class TrialRunner:
         if key not in self._plans:
             entry = grasps.get(trial.grasp)
             self._plans[key] = make_plan(entry.template_for(trial.template_size), grasp=entry.name,
-                                         overrides=overrides, pregrasp=self.pregrasp.get(entry.name))  # fmt: skip
+                                         overrides=overrides, pregrasp=self.pregrasp.get(entry.name),
+                                         planner=self.planner)  # fmt: skip
         return self._plans[key]
 
     def case_for(self, trial: Trial) -> Case:
