@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from vmgrasp.cli.options import JsonOpt, ProtocolOpt, check_parent, check_protocol
+from vmgrasp.cli.options import JsonOpt, PlannerOpt, ProtocolOpt, check_parent, check_protocol
 
 objects_app = typer.Typer(help="Everyday objects: the shipped set and your own meshes.", no_args_is_help=True,
                           rich_markup_mode=None)  # fmt: skip
@@ -115,6 +115,7 @@ def objects_run(
     protocol: ProtocolOpt = "lift",
     jitters: Annotated[int, typer.Option(help="Jittered placements per object, besides the nominal one.")] = 4,
     seed: Annotated[int, typer.Option(help="Seed of the jittered placements.")] = 0,
+    planner: PlannerOpt = "vmc",
 ) -> None:
     """Every object of the set: fit, place, plan, execute at its nominal and jittered
     placements; held when the majority succeed.
@@ -135,10 +136,18 @@ def objects_run(
     check_protocol(protocol)
     if not 0 <= jitters <= 50:
         raise ParameterError(f"--jitters must be 0 to 50, got {jitters}")
+    from vmgrasp.plan_file import PLANNERS
+    from vmgrasp.sweeps.placement import PlanSettings
+
+    if planner not in PLANNERS:
+        from vmgrasp.errors import UnknownNameError
+
+        raise UnknownNameError("planner", planner, PLANNERS)
     start = time.perf_counter()
     with ResumableProgress("objects", out / "results.csv", "objects") as progress:
         result = run_objects(out, objects_dir=objects_dir, only=only, protocol=protocol, workers=workers, seed=seed,
-                             jitter=Jitter(count=jitters), on_progress=progress.update)  # fmt: skip
+                             jitter=Jitter(count=jitters), on_progress=progress.update,
+                             settings=PlanSettings(planner=planner))  # fmt: skip
     from vmgrasp.sweeps.object_report import held_by_object
 
     per = held_by_object(result.rows)

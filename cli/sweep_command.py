@@ -87,8 +87,8 @@ def _print_sweep_summary(result) -> None:
 
 
 def compare_command(
-    which: Annotated[str, typer.Argument(help="pose, size or all (pose and size).")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder (one sweep per planner, comparison.*).")],
+    which: Annotated[str, typer.Argument(help="pose, size, all (pose and size) or objects (the everyday objects).")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder (one run per planner, comparison*).")],
     planner: Annotated[
         list[str] | None, typer.Option("--planner", help="Planners to compare (repeatable; default: vmc and interp).")
     ] = None,
@@ -97,8 +97,9 @@ def compare_command(
     quick: Annotated[bool, typer.Option("--quick", help="The sweeps' reduced grid.")] = False,
     seed: Annotated[int, typer.Option(help="Seed of the size sweep's placement jitter.")] = 0,
 ) -> None:
-    """Run the same sweep grid for each planner (DIR/<planner>/, resumable) and compare their
-    succeeding intervals per combination: comparison.csv, comparison.md, comparison.png."""
+    """Run the same sweep grid (or the everyday-object run) for each planner (DIR/<planner>/,
+    resumable) and compare: per combination the succeeding intervals (comparison.csv, .md,
+    .png), or per object which planner holds it (comparison_objects.csv, .md)."""
     from vmgrasp.cli.progress import ResumableProgress
     from vmgrasp.sweeps.compare import compare
     from vmgrasp.sweeps.runner import check_workers

@@ -107,3 +107,21 @@ def test_the_planner_option_refuses_unknown_names():
         r = subprocess.run([sys.executable, "-m", "vmgrasp", *args], capture_output=True, text=True, timeout=120)
         assert r.returncode == 2, r.stderr
         assert r.stderr.strip().splitlines() == ["error: unknown planner 'oracle'; known: vmc, interp"]
+
+
+def test_the_object_comparison_runs_each_planner_and_counts_held_objects(tmp_path):
+    import csv
+
+    from vmgrasp.sweeps.compare import compare_objects
+
+    csv_path, md_path = compare_objects(tmp_path, ("vmc", "interp"), only=["ycb_tennis_ball"])
+    rows = list(csv.DictReader(csv_path.open()))
+    assert [(r["planner"], r["object"], r["trials"]) for r in rows] == [("vmc", "ycb_tennis_ball", "5"),
+                                                                       ("interp", "ycb_tennis_ball", "5")]  # fmt: skip
+    for r in rows:
+        results = list(csv.DictReader((tmp_path / r["planner"] / "results.csv").open()))
+        ok = sum(x["success"] == "1" for x in results)
+        assert r["trials_succeeded"] == str(ok) and r["held"] == str(int(ok * 2 > 5))
+    assert (tmp_path / "interp" / "planner.txt").read_text().strip() == "interp"
+    text = md_path.read_text()
+    assert f"held by both: {int(all(r['held'] == '1' for r in rows))};" in text

@@ -203,12 +203,14 @@ def compare(
     from vmgrasp.plan_file import PLANNERS
     from vmgrasp.sweeps.run import sweep
 
-    if which not in ("pose", "size", "all"):
-        raise UnknownNameError("comparison", which, ("pose", "size", "all"))
+    if which not in ("pose", "size", "all", "objects"):
+        raise UnknownNameError("comparison", which, ("pose", "size", "all", "objects"))
     for p in planners:
         if p not in PLANNERS:
             raise UnknownNameError("planner", str(p), PLANNERS)
     folder = Path(out)
+    if which == "objects":
+        return compare_objects(folder, planners, protocol=protocol, workers=workers, seed=seed)
     rows = {}
     for p in planners:
         kinds = ("size", "pose") if which == "all" else (which,)
@@ -222,3 +224,62 @@ def compare(
     header = f"vmgrasp {__version__}, MuJoCo {mujoco.__version__}; {protocol} protocol, seed {seed}{grid}; "
     header += f"the sweeps: {folders}."
     return write_comparison(folder, combinations(rows), list(planners), header=header)
+
+
+def compare_objects(
+    folder: Path,
+    planners: Sequence[str],
+    *,
+    protocol: str = "lift",
+    workers: int = 2,
+    seed: int = 0,
+    only: Sequence[str] | None = None,
+) -> tuple[Path, ...]:
+    """The everyday-object run (vmgrasp.sweeps.object_run) for each planner into
+    ``folder/<planner>/`` (resumable), and per object which planner holds it:
+    comparison_objects.csv (planner, object, template, trials succeeded, trials, held) and
+    comparison_objects.md. ``only``: these objects instead of the shipped set."""
+    import mujoco
+
+    from vmgrasp import __version__
+    from vmgrasp.sweeps.object_report import held_by_object
+    from vmgrasp.sweeps.object_run import run_objects
+    from vmgrasp.sweeps.placement import PlanSettings
+
+    per: dict[str, dict[str, dict]] = {}
+    for p in planners:
+        settings = PlanSettings(planner=p)
+        result = run_objects(folder / p, protocol=protocol, workers=workers, seed=seed, settings=settings, only=only)
+        per[p] = held_by_object(result.rows)
+    names = [n for n in per[planners[0]] if all(n in per[p] for p in planners)]
+    buf = io.StringIO()
+    writer = csv.writer(buf)
+    writer.writerow(("planner", "object", "template", "trials_succeeded", "trials", "held"))
+    for p in planners:
+        for n in names:
+            e = per[p][n]
+            writer.writerow((p, n, e["rows"][0]["template"], e["ok"], e["n"], int(e["held"])))
+    csv_path = write_text_atomic(folder / "comparison_objects.csv", buf.getvalue())
+    lines = ["# Planners compared on the everyday objects", "",
+             f"vmgrasp {__version__}, MuJoCo {mujoco.__version__}; {protocol} protocol, seed {seed}; each planner's "
+             "object run in " + ", ".join(f"`{p}/`" for p in planners) + " (nominal and jittered placements, held "
+             "when the majority of an object's trials succeed).", ""]  # fmt: skip
+    for p in planners:
+        held = sum(per[p][n]["held"] for n in names)
+        trials = sum(per[p][n]["ok"] for n in names)
+        total = sum(per[p][n]["n"] for n in names)
+        lines.append(f"- {p}: **{held} of {len(names)} objects held**, {trials} of {total} trials")
+    if len(planners) == 2:
+        a, b = planners
+        both = sum(per[a][n]["held"] and per[b][n]["held"] for n in names)
+        only_a = sum(per[a][n]["held"] and not per[b][n]["held"] for n in names)
+        only_b = sum(per[b][n]["held"] and not per[a][n]["held"] for n in names)
+        lines.append(f"- held by both: {both}; only {a}: {only_a}; only {b}: {only_b}; "
+                     f"by neither: {len(names) - both - only_a - only_b}")  # fmt: skip
+    lines += ["", "| object | template | " + " | ".join(planners) + " |", "|---|---|" + "---:|" * len(planners)]
+    for n in names:
+        cells = " | ".join(f"{per[p][n]['ok']}/{per[p][n]['n']}{' held' if per[p][n]['held'] else ''}"
+                           for p in planners)  # fmt: skip
+        lines.append(f"| {n} | {per[planners[0]][n]['rows'][0]['template']} | {cells} |")
+    md_path = write_text_atomic(folder / "comparison_objects.md", "\n".join(lines) + "\n")
+    return csv_path, md_path

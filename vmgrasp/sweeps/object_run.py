@@ -29,7 +29,7 @@ from vmgrasp.poses import Pose, quat_from_axis_angle
 from vmgrasp.sweeps.object_grasp import ObjectGrasp, prepare
 from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
 from vmgrasp.sweeps.runner import check_workers
-from vmgrasp.sweeps.table import ResultsTable, SweepLock
+from vmgrasp.sweeps.table import ResultsTable, SweepLock, check_planner
 
 COLUMNS = (
     "trial_id", "object", "category", "source", "subset", "trial", "dx", "dy", "yaw", "protocol", "seed",
@@ -217,6 +217,7 @@ def run_objects(
     trials = jitter.count + 1
     with SweepLock(folder):
         table = ResultsTable.open(folder, protocol, seed, COLUMNS)
+        check_planner(folder, (settings or PlanSettings()).planner, bool(table.rows))
         for k, obj in enumerate(objs):
             if all(f"{obj.name}/{t}" in table.rows for t in range(trials)):
                 if on_progress is not None:

@@ -322,7 +322,8 @@ def run_trial_traced(
         return stopped("placement", "invalid", f"placement: no approach clears what the camera saw {short}")
     try:
         grasp = for_template(placement.template.kind).name
-        plan = make_plan(placement.template, overrides=s.plan.overrides_for(grasp), pregrasp=s.plan.pregrasp_for(grasp))
+        plan = make_plan(placement.template, overrides=s.plan.overrides_for(grasp), pregrasp=s.plan.pregrasp_for(grasp),
+                         planner=s.plan.planner)  # fmt: skip
     except PlanningError as exc:
         lap("plan")
         return stopped("plan", "invalid", f"plan: {exc}")

@@ -106,10 +106,12 @@ class PlanSettings:
     Attributes:
         pregrasp: grasp type -> pre-grasp fields to change.
         overrides: grasp type -> Params fields to change.
+        planner: what makes the plan: "vmc" or the "interp" ablation (vmgrasp.plan_file.PLANNERS).
     """
 
     pregrasp: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     overrides: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    planner: str = "vmc"
 
     def pregrasp_for(self, grasp: str) -> Mapping[str, Any] | None:
         """The pre-grasp changes for one grasp type (None: its default)."""

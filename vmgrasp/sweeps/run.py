@@ -9,14 +9,13 @@ from pathlib import Path
 import mujoco
 
 from vmgrasp import __version__, grasps
-from vmgrasp.atomic import write_text_atomic
 from vmgrasp.errors import UnknownNameError
 from vmgrasp.execution import get_protocol
 from vmgrasp.plan_file import PLANNERS
 from vmgrasp.sweeps.plots import pose_chart, size_chart
 from vmgrasp.sweeps.report import write_report
 from vmgrasp.sweeps.runner import TrialRunner, check_workers, run_sweep
-from vmgrasp.sweeps.table import ResultsTable, SweepError, SweepLock
+from vmgrasp.sweeps.table import ResultsTable, SweepLock, check_planner
 from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals, size_points
 from vmgrasp.sweeps.trials import SWEEPS, check_grasps, params_trials, pose_series, size_trials
 
@@ -29,20 +28,6 @@ class SweepOutputs:
     size_chart: Path | None
     pose_chart: Path | None
     report: Path
-
-
-PLANNER_FILE = "planner.txt"
-"""The planner a sweep folder's trials were planned with (absent: "vmc", as before it was recorded)."""
-
-
-def _check_planner(folder: Path, planner: str, has_rows: bool) -> None:
-    """Refuse a folder whose trials another planner made; record the planner otherwise."""
-    path = folder / PLANNER_FILE
-    recorded = path.read_text().strip() if path.is_file() else ("vmc" if has_rows else None)
-    if recorded is not None and recorded != planner:
-        raise SweepError(f"{folder} holds a sweep planned with {recorded}; use another --out for planner {planner}")
-    if not path.is_file():
-        write_text_atomic(path, planner + "\n")
 
 
 def sweep(
@@ -69,7 +54,7 @@ def sweep(
         seed: seed of the size sweep's placement jitter.
         on_progress: called with (trials done, estimated total) after each batch.
         planner: what makes the plans: "vmc" or the "interp" ablation (a folder holds one
-            planner's sweep: PLANNER_FILE records it).
+            planner's sweep: vmgrasp.sweeps.table.PLANNER_FILE records it).
 
     Raises:
         UnknownNameError: unknown sweep, grasp type or protocol.
@@ -95,7 +80,7 @@ def sweep(
         raise UnknownNameError("planner", str(planner), PLANNERS)
     with SweepLock(folder):
         table = ResultsTable.open(folder, protocol, seed)
-        _check_planner(folder, planner, bool(table.rows))
+        check_planner(folder, planner, bool(table.rows))
         runner = TrialRunner(protocol, seed, workers, planner=planner)
         run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
         order = [t.trial_id for t in fixed] + [t.trial_id for zero, steps in pose_series(pose_grasps, quick)

@@ -153,3 +153,21 @@ class SweepLock:
             fcntl.flock(self._fh.fileno(), fcntl.LOCK_UN)
             self._fh.close()
             self._fh = None
+
+
+PLANNER_FILE = "planner.txt"
+"""The planner a results folder's trials were planned with (absent: "vmc", as before it was recorded)."""
+
+
+def check_planner(folder: Path, planner: str, has_rows: bool) -> None:
+    """Refuse a folder whose trials another planner made; record the planner otherwise.
+
+    Raises:
+        SweepError: the folder holds another planner's trials.
+    """
+    path = folder / PLANNER_FILE
+    recorded = path.read_text().strip() if path.is_file() else ("vmc" if has_rows else None)
+    if recorded is not None and recorded != planner:
+        raise SweepError(f"{folder} holds trials planned with {recorded}; use another --out for planner {planner}")
+    if not path.is_file():
+        write_text_atomic(path, planner + "\n")
