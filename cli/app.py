@@ -33,6 +33,7 @@ from vmgrasp.cli.options import (
     RrdOpt,
     ViewOpt,
     check_parent,
+    check_planner,
     check_protocol,
     scratch_recording,
     spawn_viewer,
@@ -133,12 +134,7 @@ def _plan(
     view: ViewOpt = False,
 ) -> None:
     check_parent(out, rrd)
-    from vmgrasp.plan_file import PLANNERS
-
-    if planner not in PLANNERS:
-        from vmgrasp.errors import UnknownNameError
-
-        raise UnknownNameError("planner", planner, PLANNERS)
+    check_planner(planner)
     template, grasp_name, overrides, config = _planning_inputs(
         kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file
     )

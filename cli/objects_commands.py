@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from vmgrasp.cli.options import JsonOpt, PlannerOpt, ProtocolOpt, check_parent, check_protocol
+from vmgrasp.cli.options import JsonOpt, PlannerOpt, ProtocolOpt, check_parent, check_planner, check_protocol
 
 objects_app = typer.Typer(help="Everyday objects: the shipped set and your own meshes.", no_args_is_help=True,
                           rich_markup_mode=None)  # fmt: skip
@@ -64,6 +64,7 @@ def objects_grasp(
     template: Annotated[str | None, typer.Option("--template", help="Force the template kind.")] = None,
     protocol: ProtocolOpt = "lift",
     rrd: Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the execution.")] = None,
+    planner: PlannerOpt = "vmc",
     json_: JsonOpt = False,
 ) -> None:
     """Fit a template to an object, plan for it, execute the plan on the object's mesh and judge it.
@@ -72,10 +73,13 @@ def objects_grasp(
     """
     from vmgrasp import objects
     from vmgrasp.sweeps.object_grasp import grasp_object_traced
+    from vmgrasp.sweeps.placement import PlanSettings
 
     check_protocol(protocol)
+    check_planner(planner)
     check_parent(rrd)
-    result, trace = grasp_object_traced(objects.load(name), kind=template, protocol=protocol, trace=rrd is not None)
+    result, trace = grasp_object_traced(objects.load(name), kind=template, protocol=protocol, trace=rrd is not None,
+                                        settings=PlanSettings(planner=planner))  # fmt: skip
     if rrd is not None and trace is not None:
         from vmgrasp.viz import record_execution
 
@@ -136,13 +140,9 @@ def objects_run(
     check_protocol(protocol)
     if not 0 <= jitters <= 50:
         raise ParameterError(f"--jitters must be 0 to 50, got {jitters}")
-    from vmgrasp.plan_file import PLANNERS
     from vmgrasp.sweeps.placement import PlanSettings
 
-    if planner not in PLANNERS:
-        from vmgrasp.errors import UnknownNameError
-
-        raise UnknownNameError("planner", planner, PLANNERS)
+    check_planner(planner)
     start = time.perf_counter()
     with ResumableProgress("objects", out / "results.csv", "objects") as progress:
         result = run_objects(out, objects_dir=objects_dir, only=only, protocol=protocol, workers=workers, seed=seed,

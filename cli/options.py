@@ -117,6 +117,16 @@ def spawn_viewer(path: Path) -> None:
     typer.echo(f"the Rerun viewer exited at once (code {code}; no display?): open {path} with: rerun {path}", err=True)
 
 
+def check_planner(planner: str) -> None:
+    """Refuse an unknown planner name (UnknownNameError: one line, exit 2)."""
+    from vmgrasp.plan_file import PLANNERS
+
+    if planner not in PLANNERS:
+        from vmgrasp.errors import UnknownNameError
+
+        raise UnknownNameError("planner", planner, PLANNERS)
+
+
 def check_protocol(protocol: str) -> None:
     from vmgrasp.execution import get_protocol
 

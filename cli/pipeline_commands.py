@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from typer.core import TyperGroup
 
-from vmgrasp.cli.options import JsonOpt, check_parent
+from vmgrasp.cli.options import JsonOpt, PlannerOpt, check_parent, check_planner
 
 
 class _TrialByDefault(TyperGroup):
@@ -47,6 +47,7 @@ def pipeline_trial(
     truth: Annotated[
         bool, typer.Option("--truth", help="Skip perception: the real mesh's own fit at its real pose.")
     ] = False,
+    planner: PlannerOpt = "vmc",
     json_: JsonOpt = False,
 ) -> None:
     """One trial: the object at a seeded random pose on a table, seen by one depth camera.
@@ -68,7 +69,10 @@ def pipeline_trial(
         from vmgrasp.errors import UnknownNameError
 
         raise UnknownNameError("template kind", template, KINDS)
-    settings = PipelineSettings()
+    from vmgrasp.sweeps.placement import PlanSettings
+
+    check_planner(planner)
+    settings = dataclasses.replace(PipelineSettings(), plan=PlanSettings(planner=planner))
     if ideal:
         settings = dataclasses.replace(settings, noise=None)
     if truth:
@@ -124,6 +128,7 @@ def pipeline_run(
     compare: Annotated[
         Path | None, typer.Option("--compare", help="A run of the other perception to set beside this one.")
     ] = None,
+    planner: PlannerOpt = "vmc",
 ) -> None:
     """Many trials: each object of the set at seeded random poses, seen by the depth camera,
     fitted, placed, planned and grasped.
@@ -155,13 +160,13 @@ def pipeline_run(
     check_out_folder(out)
     if compare is not None and not (compare / "results.csv").is_file():
         fail(f"--compare: no pipeline results in {compare}")
-    settings = None
-    if truth:
-        import dataclasses
+    import dataclasses
 
-        from vmgrasp.sweeps.pipeline import PipelineSettings
+    from vmgrasp.sweeps.pipeline import PipelineSettings
+    from vmgrasp.sweeps.placement import PlanSettings
 
-        settings = dataclasses.replace(PipelineSettings(), ground_truth=True)
+    check_planner(planner)
+    settings = dataclasses.replace(PipelineSettings(), ground_truth=truth, plan=PlanSettings(planner=planner))
     start = time.perf_counter()
     with ResumableProgress("pipeline", out / "results.csv", "trials") as progress:
         result = run_pipeline(out, objects=names, trials=trials, seed=seed, workers=workers, settings=settings,

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from vmgrasp.cli.options import PlannerOpt, ProtocolOpt, check_out_folder
+from vmgrasp.cli.options import PlannerOpt, ProtocolOpt, check_out_folder, check_planner
 
 
 def sweep_command(
@@ -28,14 +28,10 @@ def sweep_command(
     import time
 
     from vmgrasp.cli.progress import ResumableProgress
-    from vmgrasp.plan_file import PLANNERS
     from vmgrasp.sweeps import sweep
     from vmgrasp.sweeps.runner import check_workers
 
-    if planner not in PLANNERS:
-        from vmgrasp.errors import UnknownNameError
-
-        raise UnknownNameError("planner", planner, PLANNERS)
+    check_planner(planner)
     check_out_folder(out)
     check_workers(workers)
     start: list[tuple[float, int]] = []

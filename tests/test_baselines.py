@@ -101,12 +101,19 @@ def test_a_sweep_folder_holds_one_planner(tmp_path):
         sweep("pose", tmp_path, quick=True, grasp_names=("lateral_pinch",))
 
 
-def test_the_planner_option_refuses_unknown_names():
+def test_the_planner_option_refuses_unknown_names(tmp_path):
+    never = str(tmp_path / "never")
     for args in (["plan", "sphere", "--diameter", "0.07", "--planner", "oracle"],
-                 ["sweep", "pose", "--out", "/tmp/never", "--planner", "oracle"]):  # fmt: skip
+                 ["sweep", "pose", "--out", never, "--planner", "oracle"],
+                 ["objects", "grasp", "ycb_apple", "--planner", "oracle"],
+                 ["objects", "run", "--out", never, "--planner", "oracle"],
+                 ["pipeline", "ycb_apple", "--planner", "oracle"],
+                 ["pipeline", "run", "--out", never, "--planner", "oracle"],
+                 ["compare", "pose", "--out", never, "--planner", "oracle"]):  # fmt: skip
         r = subprocess.run([sys.executable, "-m", "vmgrasp", *args], capture_output=True, text=True, timeout=120)
         assert r.returncode == 2, r.stderr
-        assert r.stderr.strip().splitlines() == ["error: unknown planner 'oracle'; known: vmc, interp"]
+        assert r.stderr.strip().splitlines() == ["error: unknown planner 'oracle'; known: vmc, interp"], args
+    assert not (tmp_path / "never").exists()
 
 
 def test_the_object_comparison_runs_each_planner_and_counts_held_objects(tmp_path):

@@ -25,7 +25,7 @@ from vmgrasp.errors import ParameterError
 from vmgrasp.objects import load
 from vmgrasp.sweeps.pipeline import PipelineSettings, PipelineTrial, run_trial
 from vmgrasp.sweeps.runner import check_workers
-from vmgrasp.sweeps.table import ResultsTable, SweepError, SweepLock
+from vmgrasp.sweeps.table import ResultsTable, SweepError, SweepLock, check_planner
 
 
 @dataclass(frozen=True)
@@ -222,6 +222,7 @@ def run_pipeline(
     folder.mkdir(parents=True, exist_ok=True)
     with SweepLock(folder):
         table = ResultsTable.open(folder, settings.protocol, seed, COLUMNS)
+        check_planner(folder, settings.plan.planner, bool(table.rows))
         mine = perception_of(settings)
         other = {r["perception"] for r in table.rows.values()} - {mine}
         if other:
