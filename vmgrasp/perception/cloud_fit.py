@@ -138,9 +138,10 @@ def fit_cloud(seg: Segmentation, *, kind: str | None = None, settings: CloudFitS
     pts = np.asarray(seg.object_points, dtype=float)
     if len(pts) < s.min_points:
         raise SegmentationError(f"the object has {len(pts)} points, too few to fit a template")
-    hull = trimesh.convex.convex_hull(completed_cloud(seg))
+    completed = completed_cloud(seg)
+    hull = trimesh.convex.convex_hull(completed)
     fit = fit_template(hull, kind=kind)
-    refined = [_refined(c, pts, seg, s) for c in fit.candidates]
+    refined = [_refined(c, pts, completed, seg, s) for c in fit.candidates]
     if kind is None and s.sphere_rms > 0:
         refined = _sphere_first(refined, s.sphere_rms)
     return CloudFit(
@@ -160,7 +161,9 @@ def _sphere_first(cands: list[TemplateCandidate], rms: float) -> list[TemplateCa
     return cands
 
 
-def _refined(c: TemplateCandidate, pts: np.ndarray, seg: Segmentation, s: CloudFitSettings) -> TemplateCandidate:
+def _refined(
+    c: TemplateCandidate, pts: np.ndarray, completed: np.ndarray, seg: Segmentation, s: CloudFitSettings
+) -> TemplateCandidate:
     rot = c.pose.rotation
     centre = np.asarray(c.pose.position, dtype=float)
     why = c.reason.split("; residual")[0] + "; refitted to the visible points"
@@ -208,7 +211,7 @@ def _refined(c: TemplateCandidate, pts: np.ndarray, seg: Segmentation, s: CloudF
         sizes = {"diameter": 2 * radius, "height": c.sizes["height"]}
     else:
         # the hull's box has the noise's extremes in its extents: robust ones from the points and their shadows
-        local = (completed_cloud(seg) - centre) @ rot
+        local = (completed - centre) @ rot
         lo, hi = np.percentile(local, [s.box_percentile, 100 - s.box_percentile], axis=0)
         centre = centre + rot @ ((lo + hi) / 2)
         half = (hi - lo) / 2

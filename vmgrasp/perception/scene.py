@@ -7,7 +7,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
-import numpy as np
 
 from vmgrasp.errors import TemplateError
 from vmgrasp.execution.objects import RealObject
@@ -53,7 +52,3 @@ def camera_scene(objects: Sequence[RealObject], table: Table | None = None) -> m
     except ValueError as exc:
         raise TemplateError(f"the scene cannot be compiled: {str(exc).splitlines()[0]}") from None
 
-
-def object_geom_ids(model: mujoco.MjModel) -> np.ndarray:
-    """The geom ids of the scene's objects (not the table or the floor)."""
-    return np.array([g for g in range(model.ngeom) if model.geom_bodyid[g] != 0], dtype=int)

@@ -54,13 +54,19 @@ def cause_of(row: Mapping[str, str]) -> str | None:
     return CAUSES[3] if gained < 0.01 else CAUSES[4]
 
 
-def held_by_object(rows: Sequence[Mapping[str, str]]) -> dict[str, dict]:
-    """Per object: its trials, successes, held (a strict majority succeeded) and the main cause."""
+def group_by_object(rows: Sequence[Mapping[str, str]]) -> dict[str, dict]:
+    """Per object, in the rows' order: its rows (``rows``) and successes (``ok``)."""
     out: dict[str, dict] = {}
     for row in rows:
         entry = out.setdefault(row["object"], {"rows": [], "ok": 0})
         entry["rows"].append(row)
         entry["ok"] += row["success"] == "1"
+    return out
+
+
+def held_by_object(rows: Sequence[Mapping[str, str]]) -> dict[str, dict]:
+    """Per object: its trials, successes, held (a strict majority succeeded) and the main cause."""
+    out = group_by_object(rows)
     for entry in out.values():
         n = len(entry["rows"])
         entry["n"] = n
@@ -72,7 +78,8 @@ def held_by_object(rows: Sequence[Mapping[str, str]]) -> dict[str, dict]:
     return out
 
 
-def _share(held: int, total: int) -> str:
+def share(held: int, total: int) -> str:
+    """``held of total (percent)``, or "none" for no total."""
     return f"{held} of {total} ({100 * held / total:.1f} %)" if total else "none"
 
 
@@ -121,19 +128,19 @@ def write_report(
         "",
         "## Held",
         "",
-        f"- all objects: **{_share(held, len(per))}**; the paper: 82.5 % of 80 (lift).",
+        f"- all objects: **{share(held, len(per))}**; the paper: 82.5 % of 80 (lift).",
     ]
     if ycb:
-        lines.append(f"- YCB objects: {_share(sum(e['held'] for e in ycb), len(ycb))}; the paper: 77 % of its 35.")
+        lines.append(f"- YCB objects: {share(sum(e['held'] for e in ycb), len(ycb))}; the paper: 77 % of its 35.")
     subsets = collections.defaultdict(list)
     for e in per.values():
         subsets[e["rows"][0]["subset"]].append(e["held"])
     for name, label in (("tuning", "tuning subset (every fourth object; choices were made on it)"),
                         ("reported", "the other objects (never tuned on)"), ("user", "user objects")):  # fmt: skip
         if subsets.get(name):
-            lines.append(f"- {label}: {_share(sum(subsets[name]), len(subsets[name]))}")
+            lines.append(f"- {label}: {share(sum(subsets[name]), len(subsets[name]))}")
     trials_ok = sum(r["success"] == "1" for r in rows)
-    lines += [f"- trials: {_share(trials_ok, len(rows))}", ""]
+    lines += [f"- trials: {share(trials_ok, len(rows))}", ""]
     lines += ["## By category", "", *_group_table("category", "category", per), ""]
     lines += ["## By source", "", *_group_table("source", "source", per), "",
               "(ycb: YCB objects, the paper's 77 % is on its 35 of them; cdb: ContactDB household objects; "

@@ -83,7 +83,7 @@ def jittered(real: RealObject, about: Sequence[float], dx: float, dy: float, yaw
 
 @dataclass(frozen=True)
 class ObjectRunOutputs:
-    """What an object run wrote.
+    """What an object run wrote (a pipeline run's outputs extend it: pipeline_run.PipelineRunOutputs).
 
     Attributes:
         folder: the output folder.

@@ -301,7 +301,6 @@ def run_trial_traced(
             lap("fit")
             return stopped("fit", "failure", f"fit: {exc}")
         candidate = fit.best
-        errors = fit_errors(obj, pose, candidate)
         lap("fit")
         with tempfile.TemporaryDirectory(prefix="vmgrasp-seen-") as tmp:
             import trimesh
@@ -311,12 +310,13 @@ def run_trial_traced(
             seen = RealObject(shape=MeshShape(pieces=(str(hull_path),)), friction=s.friction)
             placement = place(fit.fit, seen, kind=kind, rules=s.rules, settings=s.plan)
     lap("placement")
+    if placement is not None:
+        candidate = placement.candidate
+    if not s.ground_truth:  # measured once, on the candidate planned for (never seen by the pipeline)
+        errors = fit_errors(obj, pose, candidate)
     if placement is None:
         why = candidate.reason.split("; ")[-1].removeprefix("not graspable: ")
         return stopped("fit", "failure", f"fit: no fitted template is within what the hand can grasp ({why})")
-    candidate = placement.candidate
-    if not s.ground_truth:
-        errors = fit_errors(obj, pose, candidate)
     if not placement.clear:
         short = f"({placement.closest}, {placement.margin * 1000:.1f} mm short)"
         return stopped("placement", "invalid", f"placement: no approach clears what the camera saw {short}")

@@ -16,15 +16,12 @@ import numpy as np
 
 from vmgrasp import __version__
 from vmgrasp.atomic import atomic_path, write_text_atomic
+from vmgrasp.sweeps.object_report import group_by_object, share
 from vmgrasp.sweeps.pipeline import STAGES
 from vmgrasp.sweeps.pipeline_run import AIM_SUCCESSES, PAPER_OBJECTS, PAPER_SUCCESSES, PAPER_TRIALS
 
 PICTURE = "pipeline.png"
 """The report's picture: successes per object, and each trial's centre error."""
-
-
-def _share(ok: int, total: int) -> str:
-    return f"{ok} of {total} ({100 * ok / total:.1f} %)" if total else "none"
 
 
 def failures_by_stage(rows: Sequence[Mapping[str, str]]) -> dict[str, int]:
@@ -35,11 +32,7 @@ def failures_by_stage(rows: Sequence[Mapping[str, str]]) -> dict[str, int]:
 
 def by_object(rows: Sequence[Mapping[str, str]]) -> dict[str, dict]:
     """Per object, in the rows' order: its rows, successes and most frequent template."""
-    out: dict[str, dict] = {}
-    for row in rows:
-        entry = out.setdefault(row["object"], {"rows": [], "ok": 0})
-        entry["rows"].append(row)
-        entry["ok"] += row["success"] == "1"
+    out = group_by_object(rows)
     for entry in out.values():
         kinds = collections.Counter(r["template"] for r in entry["rows"] if r["template"])
         entry["template"] = "/".join(k for k, _ in kinds.most_common()) or "(none)"
@@ -110,7 +103,7 @@ def comparison_lines(rows: Sequence[Mapping[str, str]], others: Sequence[Mapping
         f"The same {len(pairs)} trials (object, pose, seed) with the camera's fit and with the ground truth's "
         "(the real mesh's own fit at its real pose, placed against the real object; `--truth`).",
         "",
-        f"- with the camera: **{_share(ok_cam, len(pairs))}**; with the ground truth: **{_share(ok_tru, len(pairs))}**",
+        f"- with the camera: **{share(ok_cam, len(pairs))}**; with the ground truth: **{share(ok_tru, len(pairs))}**",
         f"- both succeed: {count(True, True)}; only the ground truth: {count(False, True)}; only the camera: "
         f"{count(True, False)}; neither: {count(False, False)}",
         "",
@@ -167,12 +160,12 @@ def write_report(
         "",
         "## Succeeded",
         "",
-        f"- trials: **{_share(ok, len(rows))}**; the paper: {_share(PAPER_SUCCESSES, PAPER_TRIALS)}; "
-        f"the aim: {_share(AIM_SUCCESSES, PAPER_TRIALS)}.",
+        f"- trials: **{share(ok, len(rows))}**; the paper: {share(PAPER_SUCCESSES, PAPER_TRIALS)}; "
+        f"the aim: {share(AIM_SUCCESSES, PAPER_TRIALS)}.",
     ]
     on_paper = [r for r in rows if r["object"] in paper]
     if on_paper and len(on_paper) != len(rows):
-        lines.append(f"- on the paper's objects: {_share(sum(r['success'] == '1' for r in on_paper), len(on_paper))}")
+        lines.append(f"- on the paper's objects: {share(sum(r['success'] == '1' for r in on_paper), len(on_paper))}")
     lines += ["", "## Per object", "", "| object | the paper's object | template | succeeded | the paper |",
               "|---|---|---|---:|---:|"]  # fmt: skip
     for name, e in per.items():

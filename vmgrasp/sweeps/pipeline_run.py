@@ -23,6 +23,7 @@ import mujoco
 from vmgrasp import __version__
 from vmgrasp.errors import ParameterError
 from vmgrasp.objects import load
+from vmgrasp.sweeps.object_run import ObjectRunOutputs
 from vmgrasp.sweeps.pipeline import PipelineSettings, PipelineTrial, run_trial
 from vmgrasp.sweeps.runner import check_workers
 from vmgrasp.sweeps.table import ResultsTable, SweepError, SweepLock, check_planner
@@ -90,22 +91,9 @@ COLUMNS = (
 
 
 @dataclass(frozen=True)
-class PipelineRunOutputs:
-    """What a pipeline run wrote.
-
-    Attributes:
-        folder: the output folder.
-        rows: the results table's rows, in the run's order (object, then trial).
-        report: report.md.
-        pictures: the PNGs written.
-        wall_time: [s] of this invocation (not of earlier, resumed ones).
-    """
-
-    folder: Path
-    rows: list[dict[str, str]]
-    report: Path
-    pictures: tuple[Path, ...]
-    wall_time: float
+class PipelineRunOutputs(ObjectRunOutputs):
+    """What a pipeline run wrote (the fields of an object run's outputs; rows are trials,
+    in the run's order: object, then trial)."""
 
     @property
     def successes(self) -> int:
