@@ -1,8 +1,9 @@
 """Lift and shake6 outcomes of the nine matched objects (template = object).
 
-Run: python benchmarks/matched_objects.py [lift|shake6] [NAME=VALUE ...] [--planner vmc|interp]
+Run: python benchmarks/matched_objects.py [lift|shake6] [NAME=VALUE ...] [--planner vmc|interp|contact]
 Plans each template with the defaults (or the given parameter overrides), executes it
-on the object that matches it exactly, and prints one line per case.
+on the object that matches it exactly, and prints one line per case. The contact planner
+tries its three generated grasps and holds a case when two succeed (the comparison's rule).
 """
 
 from __future__ import annotations
@@ -11,8 +12,11 @@ import sys
 import time
 
 import vmgrasp
+from vmgrasp.errors import PlanningError
 from vmgrasp.execution import evaluate
+from vmgrasp.outcome import Outcome
 from vmgrasp.overrides import param_overrides
+from vmgrasp.sweeps.variants import unplanned, variants_for, vote
 
 TEMPLATES = (
     [vmgrasp.Cylinder(diameter=d) for d in (0.03, 0.05, 0.07)]
@@ -25,9 +29,18 @@ def main(protocol: str, overrides: dict[str, float], planner: str = "vmc") -> No
     start = time.perf_counter()
     passed = 0
     for template in TEMPLATES:
-        plan = vmgrasp.plan(template, overrides=overrides, planner=planner)
-        outcome = evaluate(plan, protocol=protocol)
+        outcomes: list[Outcome] = []
+        for variant in variants_for(planner):
+            try:
+                plan = vmgrasp.plan(template, overrides=overrides, planner=planner, variant=variant)
+            except PlanningError as exc:
+                outcomes.append(unplanned(protocol, str(exc)))
+                continue
+            outcomes.append(evaluate(plan, protocol=protocol))
+        outcome = vote(outcomes)
         passed += outcome.success
+        if len(outcomes) > 1:
+            print(f"  generated grasps: {' '.join(o.status for o in outcomes)}")
         sizes = ", ".join(f"{k} {v * 100:g} cm" for k, v in template.sizes.items())
         extra = f" pushes {outcome.shakes_passed}/6" if outcome.shakes_passed is not None else ""
         forces = " ".join(f"{f} {n:.1f}" for f, n in outcome.normal_force.items())

@@ -31,6 +31,7 @@ from vmgrasp.cli.options import (
     PregraspOpt,
     ProtocolOpt,
     RrdOpt,
+    VariantOpt,
     ViewOpt,
     check_parent,
     check_planner,
@@ -121,6 +122,7 @@ def _plan(
     *,
     grasp: GraspOpt = None,
     planner: PlannerOpt = "vmc",
+    variant: VariantOpt = 0,
     position: Position = "0,0,0",
     orientation: Orientation = "1,0,0,0",
     param: ParamOpt = None,
@@ -134,21 +136,23 @@ def _plan(
     view: ViewOpt = False,
 ) -> None:
     check_parent(out, rrd)
-    check_planner(planner)
+    check_planner(planner, variant)
     template, grasp_name, overrides, config = _planning_inputs(
         kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file
     )
     if evaluate:
         check_protocol(protocol)
-    _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol, view, planner)
+    _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol, view, planner,
+              variant)  # fmt: skip
 
 
 def _run_plan(template, grasp_name, params, overrides, config, out, rrd, as_json, evaluate=False,
-              protocol="lift", view=False, planner="vmc") -> None:  # fmt: skip
+              protocol="lift", view=False, planner="vmc", variant=0) -> None:  # fmt: skip
     from vmgrasp.cli.summary import plan_summary, render_outcome, render_summary
     from vmgrasp.planning import plan_run
 
-    run = plan_run(template, grasp=grasp_name, params=params, overrides=overrides, pregrasp=config, planner=planner)
+    run = plan_run(template, grasp=grasp_name, params=params, overrides=overrides, pregrasp=config, planner=planner,
+                   variant=variant)  # fmt: skip
     result = run.plan
     if view and rrd is None:
         rrd = scratch_recording(f"plan-{template.kind}")
@@ -318,7 +322,8 @@ def replan_command(
     entry, config = recorded_inputs(loaded, str(plan_file))
     if config is None and not json_:
         typer.echo("note: the file records no pre-grasp (written before it was recorded); using the defaults")
-    _run_plan(loaded.template, entry.name, loaded.params, None, config, out, rrd, json_, planner=loaded.planner)
+    _run_plan(loaded.template, entry.name, loaded.params, None, config, out, rrd, json_, planner=loaded.planner,
+              variant=loaded.variant)  # fmt: skip
 
 
 @app.command("grasps")

@@ -31,8 +31,10 @@ PregraspFileOpt = Annotated[
 GraspOpt = Annotated[str | None, typer.Option("--grasp", help="Grasp type (default: the template kind's).")]
 PlannerOpt = Annotated[
     str,
-    typer.Option("--planner", help="vmc (the virtual-mechanism closure) or interp (its ablation: the same final "
-                 "posture by straight joint interpolation over the same time)."),  # fmt: skip
+    typer.Option("--planner", help="vmc (the virtual-mechanism closure), interp (its ablation: the same final "
+                 "posture by straight joint interpolation over the same time) or contact (the contact-point "
+                 "baseline: a static grasp synthesised on the template, executed outer -> grasp -> "
+                 "inner)."),  # fmt: skip
 ]
 OutOpt = Annotated[Path | None, typer.Option("--out", "-o", help="Write the plan (JSON) to this file.")]
 RrdOpt = Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the plan to this file.")]
@@ -117,14 +119,30 @@ def spawn_viewer(path: Path) -> None:
     typer.echo(f"the Rerun viewer exited at once (code {code}; no display?): open {path} with: rerun {path}", err=True)
 
 
-def check_planner(planner: str) -> None:
-    """Refuse an unknown planner name (UnknownNameError: one line, exit 2)."""
-    from vmgrasp.plan_file import PLANNERS
+VariantOpt = Annotated[
+    int,
+    typer.Option("--variant", help="The contact planner's generated grasp: 0 (from the pre-grasp itself), 1, 2, ... "
+                 "(seeded starts; the comparison tries 0, 1 and 2)."),  # fmt: skip
+]
+
+
+def check_planner(planner: str, variant: int = 0) -> None:
+    """Refuse an unknown planner name, or a variant for a planner without variants, or a
+    negative one (one line, exit 2)."""
+    from vmgrasp.plan_file import MAX_VARIANT, PLANNERS
 
     if planner not in PLANNERS:
         from vmgrasp.errors import UnknownNameError
 
         raise UnknownNameError("planner", planner, PLANNERS)
+    if variant < 0 or variant > MAX_VARIANT:
+        from vmgrasp.errors import ParameterError
+
+        raise ParameterError(f"--variant must be 0 to {MAX_VARIANT}, got {variant}")
+    if variant and planner != "contact":
+        from vmgrasp.errors import ParameterError
+
+        raise ParameterError(f"--variant is the contact planner's; the {planner} planner makes one plan")
 
 
 def check_protocol(protocol: str) -> None:

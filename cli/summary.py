@@ -14,6 +14,7 @@ def plan_summary(plan: Plan) -> dict[str, Any]:
     return {
         "grasp": plan.grasp,
         "planner": plan.planner,
+        **({"variant": plan.variant} if plan.planner == "contact" else {}),
         "template": plan.template.to_dict(),
         "settled": d.settled,
         "closure_time_s": round(d.closure_time, 3),

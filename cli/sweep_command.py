@@ -86,7 +86,8 @@ def compare_command(
     which: Annotated[str, typer.Argument(help="pose, size, all (pose and size) or objects (the everyday objects).")],
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder (one run per planner, comparison*).")],
     planner: Annotated[
-        list[str] | None, typer.Option("--planner", help="Planners to compare (repeatable; default: vmc and interp).")
+        list[str] | None,
+        typer.Option("--planner", help="Planners to compare (repeatable; default: vmc, interp and contact)."),
     ] = None,
     protocol: ProtocolOpt = "lift",
     workers: Annotated[int, typer.Option(help="Rollout threads.")] = 2,
@@ -102,7 +103,7 @@ def compare_command(
 
     check_out_folder(out)
     check_workers(workers)
-    planners = tuple(planner) if planner else ("vmc", "interp")
+    planners = tuple(planner) if planner else ("vmc", "interp", "contact")
     with ResumableProgress(f"compare {which}", out, "trials") as progress:
         paths = compare(which, out, planners=planners, protocol=protocol, workers=workers, quick=quick, seed=seed,
                         on_progress=lambda done, total: progress.update(done, total, ""))  # fmt: skip

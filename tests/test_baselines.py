@@ -53,7 +53,7 @@ def test_an_interp_plan_file_round_trips_and_is_executed_like_any_plan(pair, tmp
     assert Plan.load(tmp_path / "old.json").planner == "vmc"
     data["planner"] = "oracle"
     (tmp_path / "bad.json").write_text(json.dumps(data))
-    with pytest.raises(PlanFileError, match="planner must be one of vmc, interp"):
+    with pytest.raises(PlanFileError, match="planner must be one of vmc, interp, contact"):
         Plan.load(tmp_path / "bad.json")
     with pytest.raises(UnknownNameError, match="unknown planner 'oracle'"):
         vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), planner="oracle")
@@ -112,7 +112,7 @@ def test_the_planner_option_refuses_unknown_names(tmp_path):
                  ["compare", "pose", "--out", never, "--planner", "oracle"]):  # fmt: skip
         r = subprocess.run([sys.executable, "-m", "vmgrasp", *args], capture_output=True, text=True, timeout=120)
         assert r.returncode == 2, r.stderr
-        assert r.stderr.strip().splitlines() == ["error: unknown planner 'oracle'; known: vmc, interp"], args
+        assert r.stderr.strip().splitlines() == ["error: unknown planner 'oracle'; known: vmc, interp, contact"], args
     assert not (tmp_path / "never").exists()
 
 

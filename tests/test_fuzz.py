@@ -91,7 +91,8 @@ def fast_cli(tmp_path_factory):
     real_plan_run = planning.plan_run
     runs = {}
 
-    def plan_run(template, *, grasp=None, params=None, overrides=None, pregrasp=None, backend="native", planner="vmc"):
+    def plan_run(template, *, grasp=None, params=None, overrides=None, pregrasp=None, backend="native", planner="vmc",
+                 variant=0):
         entry = resolve_grasp(template, grasp)
         build_coupled_model(template, entry, resolve_params(entry, params, overrides), entry.pregrasp_from(pregrasp))
         if entry.name not in runs:

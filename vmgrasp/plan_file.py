@@ -21,10 +21,15 @@ from vmgrasp.templates import Template
 
 FORMAT = "vmgrasp.plan/1"
 
-PLANNERS = ("vmc", "interp")
-"""What can make a plan's q(t): the virtual-mechanism closure, and its straight-interpolation
-ablation (vmgrasp.planning.interp)."""
 """The plan file format this version writes and reads."""
+
+PLANNERS = ("vmc", "interp", "contact")
+"""What can make a plan's q(t): the virtual-mechanism closure, its straight-interpolation
+ablation (vmgrasp.planning.interp), and the contact-point baseline
+(vmgrasp.planning.contact)."""
+
+MAX_VARIANT = 1000
+"""Largest contact-point variant (seeded start) a plan file may name."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -46,7 +51,11 @@ class Plan:
             recorded.
         planner: what made q(t) (PLANNERS): "vmc", the virtual-mechanism closure (files
             written before this field was recorded are "vmc"); "interp", the ablation that
-            reaches the VMC plan's final posture by straight joint-space interpolation.
+            reaches the VMC plan's final posture by straight joint-space interpolation;
+            "contact", the contact-point baseline (a synthesised static grasp executed
+            through its outer, grasp and inner postures).
+        variant: which of the contact-point baseline's seeded starts made the grasp
+            (0 for the other planners).
     """
 
     hand: str
@@ -60,6 +69,7 @@ class Plan:
     diagnostics: Diagnostics
     pregrasp: dict[str, Any] | None = None
     planner: str = "vmc"
+    variant: int = 0
 
     def j0(self) -> dict[str, np.ndarray]:
         """J0 = J1 + J2 [rad] per coupled finger, the real hand's commands."""
@@ -96,6 +106,7 @@ class Plan:
             "hand": self.hand,
             "grasp": self.grasp,
             "planner": self.planner,
+            **({"variant": self.variant} if self.planner == "contact" else {}),
             "template": self.template.to_dict(),
             "palm_pose": {"position": list(self.palm_pose.position), "quaternion": list(self.palm_pose.quaternion)},
             "joint_names": list(self.joint_names),
@@ -169,6 +180,11 @@ class Plan:
         planner = data.get("planner", "vmc")
         if planner not in PLANNERS:
             raise fail(f"planner must be one of {', '.join(PLANNERS)}, got {_short(planner)}")
+        variant = data.get("variant", 0)
+        if isinstance(variant, bool) or not isinstance(variant, int) or not 0 <= variant <= MAX_VARIANT:
+            raise fail(f"variant must be an integer from 0 to {MAX_VARIANT}, got {_short(variant)}")
+        if variant and planner != "contact":
+            raise fail(f"variant is a contact-point plan's; a {planner} plan has none (got {variant})")
         pregrasp = data.get("pregrasp")
         if pregrasp is not None and not isinstance(pregrasp, dict):
             raise fail("pregrasp must be an object (field name -> value)")
@@ -213,6 +229,7 @@ class Plan:
             diagnostics=diagnostics,
             pregrasp=pregrasp,
             planner=planner,
+            variant=variant,
         )
 
 

@@ -44,6 +44,7 @@ PLAN_SCHEMA: dict[str, Any] = {
         "hand": {"type": "string", "maxLength": 64},
         "grasp": {"type": "string", "minLength": 1, "maxLength": 64},
         "planner": {"type": "string", "maxLength": 64},
+        "variant": {"type": "integer", "minimum": 0, "maximum": 1000},
         "template": {
             "type": "object",
             "required": ["kind", "position", "quaternion"],

@@ -107,7 +107,11 @@ def _site_positions(model: mujoco.MjModel, posture: dict[str, float]) -> dict[st
 
 
 def build_coupled_model(
-    template: Template, grasp: GraspType, params: Params, config: PregraspConfig | None = None
+    template: Template,
+    grasp: GraspType,
+    params: Params,
+    config: PregraspConfig | None = None,
+    palm_offset: Pose | None = None,
 ) -> CoupledModel:
     """Build and compile the coupled model of ``template`` for ``grasp``.
 
@@ -116,6 +120,8 @@ def build_coupled_model(
         grasp: the grasp type's registry entry.
         params: the parameters.
         config: the pre-grasp configuration (default: the entry's).
+        palm_offset: a rigid offset of the palm from the pre-grasp palm, in the palm's
+            frame (the contact-point baseline moves the palm; vmgrasp.planning.contact).
 
     Raises:
         PlanningError: the grasp type does not take this template, or the open hand
@@ -127,6 +133,8 @@ def build_coupled_model(
     mechanism = grasp.load_mechanism()
     pregrasp = mechanism.pregrasp(template, params, config)
     palm = template.pose.compose(pregrasp.palm)
+    if palm_offset is not None:
+        palm = palm.compose(palm_offset)
 
     spec = mujoco.MjSpec.from_file(str(mechanism_skeleton_path(grasp.name)))
     spec.compiler.degree = False

@@ -14,7 +14,7 @@ from mujoco import rollout
 
 from vmgrasp import grasps
 from vmgrasp.diagnostics import Diagnostics
-from vmgrasp.errors import PlanningError, UnknownNameError
+from vmgrasp.errors import ParameterError, PlanningError, UnknownNameError
 from vmgrasp.grasps import GraspType, PregraspConfig
 from vmgrasp.hand import HAND_NAME, JOINT_NAMES
 from vmgrasp.mujoco_warnings import captured_warnings
@@ -154,13 +154,22 @@ def plan_run(
     pregrasp: PregraspConfig | Mapping[str, Any] | None = None,
     backend: str = "native",
     planner: str = "vmc",
+    variant: int = 0,
 ) -> PlanningRun:
     """Plan, and keep the coupled model and the full trajectory (see :func:`plan`)."""
     if planner not in PLANNERS:
         raise UnknownNameError("planner", str(planner), PLANNERS)
+    if variant and planner != "contact":
+        raise ParameterError(f"variant is the contact-point planner's; the {planner} planner has none")
     start = time.perf_counter()
     entry = resolve_grasp(template, grasp)
     params = resolve_params(entry, params, overrides)
+    if planner == "contact":
+        from vmgrasp.planning.contact import contact_plan
+
+        result, coupled, path, _ = contact_plan(template, entry, params, entry.pregrasp_from(pregrasp),
+                                                variant=variant, backend=backend)  # fmt: skip
+        return PlanningRun(result, coupled, path)
     coupled = build_coupled_model(template, entry, params, entry.pregrasp_from(pregrasp))
     traj = simulate(coupled, backend=backend)
     diagnostics: Diagnostics = compute_diagnostics(coupled, traj, backend=backend)
@@ -213,6 +222,7 @@ def plan(
     pregrasp: PregraspConfig | Mapping[str, Any] | None = None,
     backend: str = "native",
     planner: str = "vmc",
+    variant: int = 0,
 ) -> Plan:
     """Plan the closing motion of the hand for a template.
 
@@ -227,7 +237,11 @@ def plan(
         backend: control callback implementation, "native" (compiled) or "numpy".
         planner: "vmc" (the virtual-mechanism closure) or "interp" (its ablation: the
             same final posture reached by straight joint interpolation over the same
-            time; vmgrasp.planning.interp).
+            time; vmgrasp.planning.interp) or "contact" (the contact-point baseline: a
+            static grasp synthesised on the template, executed through its outer, grasp
+            and inner postures; vmgrasp.planning.contact).
+        variant: the contact-point planner's seeded start (0: from the pre-grasp itself;
+            the comparison uses 0, 1 and 2). Other planners take only 0.
 
     Returns:
         The plan: joint trajectory q(t) of all 24 joints, its diagnostics, and the
@@ -239,7 +253,7 @@ def plan(
             simulation that diverges.
     """
     return plan_run(template, grasp=grasp, params=params, overrides=overrides, pregrasp=pregrasp,
-                    backend=backend, planner=planner).plan  # fmt: skip
+                    backend=backend, planner=planner, variant=variant).plan  # fmt: skip
 
 
 def replan(plan_: Plan, *, backend: str = "native") -> Plan:
@@ -253,7 +267,7 @@ def replan(plan_: Plan, *, backend: str = "native") -> Plan:
     """
     entry, config = recorded_inputs(plan_)
     return plan(plan_.template, grasp=entry.name, params=plan_.params, pregrasp=config, backend=backend,
-                planner=plan_.planner)  # fmt: skip
+                planner=plan_.planner, variant=plan_.variant)  # fmt: skip
 
 
 def recorded_inputs(plan_: Plan, source: str = "plan") -> tuple[GraspType, PregraspConfig | None]:

@@ -85,6 +85,19 @@ def wins(combos: Sequence[Combination], sweep: str) -> dict[str, int]:
     return out
 
 
+def pairwise(combos: Sequence[Combination], sweep: str, first: str, second: str,
+             tol: float = 1e-9) -> tuple[int, int, int]:  # fmt: skip
+    """(``first`` wider, ``second`` wider, ties) over the combinations of ``sweep``: the
+    paper's count, one planner against one other."""
+    a = b = t = 0
+    for c in combos:
+        if c.sweep != sweep:
+            continue
+        d = c.width(first) - c.width(second)
+        a, b, t = (a + 1, b, t) if d > tol else (a, b + 1, t) if d < -tol else (a, b, t + 1)
+    return a, b, t
+
+
 def _fmt(interval: Interval | None, sweep: str, axis_unit: str) -> str:
     if interval is None:
         return "none"
@@ -124,9 +137,13 @@ def write_comparison(
             continue
         w = wins(combos, sweep)
         counts = "; ".join(f"{p} wider in {w.get(p, 0)}" for p in planners) + f"; ties {w.get('tie', 0)}"
-        lines += [f"## {sweep.capitalize()}: {len(mine)} combinations", "", f"- {counts}"]
+        lines += [f"## {sweep.capitalize()}: {len(mine)} combinations", "", f"- widest of all: {counts}"]
+        for other in planners[1:]:
+            a, b, t = pairwise(combos, sweep, planners[0], other)
+            lines.append(f"- {planners[0]} against {other}: {planners[0]} wider in {a}, {other} wider in {b}, "
+                         f"ties {t}")  # fmt: skip
         if sweep == "pose":
-            lines.append(f"- the paper (its closure against D(R,O) Grasp, another baseline than these): wider in "
+            lines.append(f"- the paper (its closure against D(R,O) Grasp, a learned contact-point planner): wider in "
                          f"{PAPER_POSE_WINS[0]} of {PAPER_POSE_WINS[1]}")  # fmt: skip
         lines += ["", "| grasp | object | axis | " + " | ".join(planners) + " | wider |",
                   "|---|---|---|" + "---|" * len(planners) + "---|"]  # fmt: skip
@@ -182,7 +199,7 @@ def compare(
     which: str,
     out: str | Path,
     *,
-    planners: Sequence[str] = ("vmc", "interp"),
+    planners: Sequence[str] = ("vmc", "interp", "contact"),
     protocol: str = "lift",
     workers: int = 2,
     quick: bool = False,
@@ -269,12 +286,13 @@ def compare_objects(
         trials = sum(per[p][n]["ok"] for n in names)
         total = sum(per[p][n]["n"] for n in names)
         lines.append(f"- {p}: **{held} of {len(names)} objects held**, {trials} of {total} trials")
-    if len(planners) == 2:
-        a, b = planners
+    a = planners[0]
+    for b in planners[1:]:
         both = sum(per[a][n]["held"] and per[b][n]["held"] for n in names)
         only_a = sum(per[a][n]["held"] and not per[b][n]["held"] for n in names)
         only_b = sum(per[b][n]["held"] and not per[a][n]["held"] for n in names)
-        lines.append(f"- held by both: {both}; only {a}: {only_a}; only {b}: {only_b}; "
+        pair = f"{a} and {b}: " if len(planners) > 2 else ""
+        lines.append(f"- {pair}held by both: {both}; only {a}: {only_a}; only {b}: {only_b}; "
                      f"by neither: {len(names) - both - only_a - only_b}")  # fmt: skip
     lines += ["", "| object | template | " + " | ".join(planners) + " |", "|---|---|" + "---:|" * len(planners)]
     for n in names:

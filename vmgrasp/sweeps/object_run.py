@@ -22,14 +22,19 @@ import mujoco
 import numpy as np
 
 from vmgrasp import __version__
+from vmgrasp.errors import PlanningError
 from vmgrasp.execution import Case, RealObject, evaluate_many, get_protocol
+from vmgrasp.grasps import for_template
 from vmgrasp.objects import EverydayObject, load, load_set, names
 from vmgrasp.outcome import Outcome
+from vmgrasp.plan_file import Plan
+from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose, quat_from_axis_angle
 from vmgrasp.sweeps.object_grasp import ObjectGrasp, prepare
 from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
 from vmgrasp.sweeps.runner import check_workers
 from vmgrasp.sweeps.table import ResultsTable, SweepLock, check_planner
+from vmgrasp.sweeps.variants import unplanned, variants_for, vote
 
 COLUMNS = (
     "trial_id", "object", "category", "source", "subset", "trial", "dx", "dy", "yaw", "protocol", "seed",
@@ -149,17 +154,39 @@ def run_object_trials(
     rules: PlacementRules | None = None,
     settings: PlanSettings | None = None,
 ) -> tuple[ObjectGrasp, list[tuple[tuple[float, float, float], Outcome]]]:
-    """One object: fit, place and plan once, then every trial (nominal first)."""
+    """One object: fit, place and plan once, then every trial (nominal first). For the
+    contact-point planner each trial tries its three generated grasps and succeeds when
+    two do (vmgrasp.sweeps.variants)."""
+    settings = settings or PlanSettings()
+    variants = variants_for(settings.planner)
+    first = replace(settings, variant=variants[0])
     done, candidate, placement, plan, real = prepare(obj, protocol=protocol, friction=friction, rules=rules,
-                                                     settings=settings)  # fmt: skip
+                                                     settings=first)  # fmt: skip
     offsets = jitter.offsets(obj.name, seed)
-    if done is not None:
+    if done is not None and (placement is None or len(variants) == 1):
         return done, [(o, done.outcome) for o in offsets]
-    assert plan is not None and placement is not None
+    assert placement is not None
+    # the contact planner's other generated grasps; a variant it cannot plan is a failed grasp
+    plans: dict[int, Plan | str] = {variants[0]: plan if plan is not None else done.outcome.reason}  # type: ignore[union-attr]
+    grasp_name = for_template(placement.template.kind).name
+    for v in variants[1:]:
+        try:
+            plans[v] = make_plan(placement.template, overrides=settings.overrides_for(grasp_name),
+                                 pregrasp=settings.pregrasp_for(grasp_name), planner=settings.planner,
+                                 variant=v)  # fmt: skip
+        except PlanningError as exc:
+            plans[v] = f"no plan: {exc}"
     centre = placement.template.pose.position
-    cases = [Case(plan, jittered(real, centre, *o)) for o in offsets]
-    outcomes = evaluate_many(cases, protocol=protocol, nthread=workers)
-    grasp = ObjectGrasp(obj.name, candidate, placement, plan, outcomes[0])
+    jobs = [(v, k) for v, p in plans.items() if isinstance(p, Plan) for k in range(len(offsets))]
+    cases = [Case(plans[v], jittered(real, centre, *offsets[k])) for v, k in jobs]  # type: ignore[arg-type]
+    found = dict(zip(jobs, evaluate_many(cases, protocol=protocol, nthread=workers), strict=True))
+    outcomes = []
+    for k in range(len(offsets)):
+        tried = [found[(v, k)] if (v, k) in found else unplanned(protocol, str(plans[v]).removeprefix("no plan: "))
+                 for v in variants]  # fmt: skip
+        outcomes.append(vote(tried))
+    shown = next((p for p in plans.values() if isinstance(p, Plan)), None)
+    grasp = ObjectGrasp(obj.name, candidate, placement, shown, outcomes[0])
     return grasp, list(zip(offsets, outcomes, strict=True))
 
 

@@ -323,7 +323,7 @@ def run_trial_traced(
     try:
         grasp = for_template(placement.template.kind).name
         plan = make_plan(placement.template, overrides=s.plan.overrides_for(grasp), pregrasp=s.plan.pregrasp_for(grasp),
-                         planner=s.plan.planner)  # fmt: skip
+                         planner=s.plan.planner, variant=s.plan.variant)  # fmt: skip
     except PlanningError as exc:
         lap("plan")
         return stopped("plan", "invalid", f"plan: {exc}")

@@ -106,12 +106,15 @@ class PlanSettings:
     Attributes:
         pregrasp: grasp type -> pre-grasp fields to change.
         overrides: grasp type -> Params fields to change.
-        planner: what makes the plan: "vmc" or the "interp" ablation (vmgrasp.plan_file.PLANNERS).
+        planner: what makes the plan: "vmc", the "interp" ablation or the "contact"
+            baseline (vmgrasp.plan_file.PLANNERS).
+        variant: the contact-point baseline's seeded start (0 for the other planners).
     """
 
     pregrasp: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     overrides: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
     planner: str = "vmc"
+    variant: int = 0
 
     def pregrasp_for(self, grasp: str) -> Mapping[str, Any] | None:
         """The pre-grasp changes for one grasp type (None: its default)."""

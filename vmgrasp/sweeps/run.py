@@ -53,8 +53,9 @@ def sweep(
         quick: the reduced grid (well under a minute).
         seed: seed of the size sweep's placement jitter.
         on_progress: called with (trials done, estimated total) after each batch.
-        planner: what makes the plans: "vmc" or the "interp" ablation (a folder holds one
-            planner's sweep: vmgrasp.sweeps.table.PLANNER_FILE records it).
+        planner: what makes the plans: "vmc", the "interp" ablation or the "contact"
+            baseline, whose cases each try three generated grasps and succeed when two do
+            (a folder holds one planner's sweep: vmgrasp.sweeps.table.PLANNER_FILE records it).
 
     Raises:
         UnknownNameError: unknown sweep, grasp type or protocol.

@@ -11,7 +11,7 @@ from typing import Any
 import mujoco
 
 from vmgrasp import __version__, grasps
-from vmgrasp.errors import ParameterError
+from vmgrasp.errors import ParameterError, PlanningError
 from vmgrasp.execution import Case, evaluate_many, object_from_template, perturbation
 from vmgrasp.outcome import Outcome
 from vmgrasp.plan_file import Plan
@@ -19,6 +19,7 @@ from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose
 from vmgrasp.sweeps.table import ResultsTable
 from vmgrasp.sweeps.trials import Trial, pose_series
+from vmgrasp.sweeps.variants import deciding, unplanned, variants_for, vote
 
 BATCH = 8
 """Cases per rollout thread in one evaluate_many call: a batch is BATCH x workers trials,
@@ -66,7 +67,9 @@ class TrialRunner:
         overrides: parameter overrides applied to every plan (before a params trial's own).
         pregrasp: per grasp type, pre-grasp fields to change in its default configuration
             (a tuning candidate; see benchmarks/tune.py).
-        planner: what makes the plans ("vmc", or the "interp" ablation; vmgrasp.plan_file.PLANNERS).
+        planner: what makes the plans ("vmc", the "interp" ablation, or the "contact"
+            baseline, whose trials each try its three generated grasps and succeed when two
+            do; vmgrasp.plan_file.PLANNERS).
     """
 
     def __init__(
@@ -85,22 +88,35 @@ class TrialRunner:
         self.workers = workers
         self.overrides = dict(overrides or {})
         self.pregrasp = {g: dict(v) for g, v in (pregrasp or {}).items()}
-        self._plans: dict[tuple, Plan] = {}
+        self.variants = variants_for(planner)
+        self._plans: dict[tuple, Plan | PlanningError] = {}
+        self._deciding: dict[str, int] = {}
 
-    def plan_for(self, trial: Trial) -> Plan:
-        """The (cached) plan of a trial's template and parameters."""
+    def plan_for(self, trial: Trial, variant: int = 0) -> Plan:
+        """The (cached) plan of a trial's template and parameters (``variant``: the
+        contact-point planner's seeded start).
+
+        Raises:
+            PlanningError: the planner made no plan (cached: raised again on every call).
+        """
         overrides = {**self.overrides, **trial.overrides()}
-        key = (trial.grasp, trial.template_size, tuple(sorted(overrides.items())))
+        key = (trial.grasp, trial.template_size, tuple(sorted(overrides.items())), variant)
         if key not in self._plans:
             entry = grasps.get(trial.grasp)
-            self._plans[key] = make_plan(entry.template_for(trial.template_size), grasp=entry.name,
-                                         overrides=overrides, pregrasp=self.pregrasp.get(entry.name),
-                                         planner=self.planner)  # fmt: skip
-        return self._plans[key]
+            try:
+                self._plans[key] = make_plan(entry.template_for(trial.template_size), grasp=entry.name,
+                                             overrides=overrides, pregrasp=self.pregrasp.get(entry.name),
+                                             planner=self.planner, variant=variant)  # fmt: skip
+            except PlanningError as exc:
+                self._plans[key] = exc
+        found = self._plans[key]
+        if isinstance(found, PlanningError):
+            raise found
+        return found
 
-    def case_for(self, trial: Trial) -> Case:
+    def case_for(self, trial: Trial, variant: int = 0) -> Case:
         """The plan (moved for a pose trial) and the object of a trial."""
-        plan = self.plan_for(trial)
+        plan = self.plan_for(trial, variant)
         nominal = plan.template
         if trial.sweep == "pose":
             kind = trial.axis_kind
@@ -116,14 +132,37 @@ class TrialRunner:
         return Case(plan, object_from_template(nominal, sizes=sizes, offset=offset, rotations=rotations))
 
     def run(self, trials: Sequence[Trial]) -> list[tuple[Trial, Outcome]]:
-        """Evaluate trials (grouped by plan so each group shares rollouts)."""
-        cases = [self.case_for(t) for t in trials]
+        """Evaluate trials (grouped by plan so each group shares rollouts); a trial of the
+        contact-point planner is each of its generated grasps, voted (vmgrasp.sweeps.variants).
+
+        Raises:
+            PlanningError: a one-plan planner (vmc, interp) made no plan; a contact
+                variant that cannot be planned is instead a failed, "invalid" grasp.
+        """
+        jobs: list[tuple[int, int]] = []
+        cases: list[Case] = []
+        found: dict[tuple[int, int], Outcome] = {}
+        for i, trial in enumerate(trials):
+            for v in self.variants:
+                try:
+                    cases.append(self.case_for(trial, v))
+                    jobs.append((i, v))
+                except PlanningError as exc:
+                    if len(self.variants) == 1:
+                        raise
+                    found[(i, v)] = unplanned(self.protocol, str(exc))
         outcomes = evaluate_many(cases, protocol=self.protocol, nthread=self.workers)
-        return list(zip(trials, outcomes, strict=True))
+        found.update(zip(jobs, outcomes, strict=True))
+        out = []
+        for i, trial in enumerate(trials):
+            tried = [found[(i, v)] for v in self.variants]
+            self._deciding[trial.trial_id] = self.variants[deciding(tried)]
+            out.append((trial, vote(tried)))
+        return out
 
     def row(self, trial: Trial, outcome: Outcome) -> dict[str, object]:
         """A table row: the trial's inputs, the protocol and seed, every outcome value."""
-        plan = self.plan_for(trial)
+        plan = self._plans_or_none(trial, self._deciding.get(trial.trial_id, 0))
         d = outcome.to_dict()
         return {
             **trial.to_row(),
@@ -140,11 +179,17 @@ class TrialRunner:
             "normal_force": round(sum(outcome.normal_force.values()), 4),
             "deepest_penetration": round(outcome.deepest_penetration, 6),
             "plan_j1_over_j2": round(d["plan_j1_over_j2"], 6),
-            "plan_closure_time": round(plan.diagnostics.closure_time, 3),
-            "plan_settled": int(plan.diagnostics.settled),
+            "plan_closure_time": round(plan.diagnostics.closure_time, 3) if plan is not None else "",
+            "plan_settled": int(plan.diagnostics.settled) if plan is not None else "",
             "vmgrasp_version": __version__,
             "mujoco_version": mujoco.__version__,
         }
+
+    def _plans_or_none(self, trial: Trial, variant: int) -> Plan | None:
+        try:
+            return self.plan_for(trial, variant)
+        except PlanningError:
+            return None
 
 
 def next_trials(
