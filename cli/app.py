@@ -19,6 +19,7 @@ import typer
 from vmgrasp import grasps
 from vmgrasp.cli.objects_commands import objects_app
 from vmgrasp.cli.options import (
+    DurationOpt,
     EvaluateOpt,
     GraspOpt,
     JsonOpt,
@@ -123,6 +124,7 @@ def _plan(
     grasp: GraspOpt = None,
     planner: PlannerOpt = "vmc",
     variant: VariantOpt = 0,
+    duration: DurationOpt = None,
     position: Position = "0,0,0",
     orientation: Orientation = "1,0,0,0",
     param: ParamOpt = None,
@@ -137,23 +139,31 @@ def _plan(
 ) -> None:
     check_parent(out, rrd)
     check_planner(planner, variant)
+    if duration is not None:
+        from vmgrasp.retiming import check_duration
+
+        check_duration(duration)
     template, grasp_name, overrides, config = _planning_inputs(
         kind, sizes, grasp, position, orientation, param, pregrasp, pregrasp_file
     )
     if evaluate:
         check_protocol(protocol)
     _run_plan(template, grasp_name, None, overrides, config, out, rrd, json_, evaluate, protocol, view, planner,
-              variant)  # fmt: skip
+              variant, duration)  # fmt: skip
 
 
 def _run_plan(template, grasp_name, params, overrides, config, out, rrd, as_json, evaluate=False,
-              protocol="lift", view=False, planner="vmc", variant=0) -> None:  # fmt: skip
+              protocol="lift", view=False, planner="vmc", variant=0, duration=None) -> None:  # fmt: skip
     from vmgrasp.cli.summary import plan_summary, render_outcome, render_summary
     from vmgrasp.planning import plan_run
 
     run = plan_run(template, grasp=grasp_name, params=params, overrides=overrides, pregrasp=config, planner=planner,
                    variant=variant)  # fmt: skip
     result = run.plan
+    if duration is not None:
+        from vmgrasp.retiming import retimed
+
+        result = retimed(result, duration)  # what is written and executed; the recording shows the planning
     if view and rrd is None:
         rrd = scratch_recording(f"plan-{template.kind}")
     if rrd is not None:
@@ -260,6 +270,7 @@ def _evaluate_command(
     density: Annotated[float, typer.Option(help="Object density [kg/m^3].")] = 400.0,
     friction: Annotated[float, typer.Option(help="Object friction coefficient.")] = 1.0,
     rrd: Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the execution.")] = None,
+    duration: DurationOpt = None,
     json_: JsonOpt = False,
     view: ViewOpt = False,
     **sizes: float | None,
@@ -278,6 +289,10 @@ def _evaluate_command(
     check_parent(rrd)
     loaded = Plan.load(plan_file)
     grasps.for_plan(loaded.grasp, loaded.template.kind, str(plan_file))
+    if duration is not None:
+        from vmgrasp.retiming import retimed
+
+        loaded = retimed(loaded, duration)
     given = {k: v for k, v in sizes.items() if v is not None}
     if view and rrd is None:
         rrd = scratch_recording("execution")

@@ -119,6 +119,13 @@ def spawn_viewer(path: Path) -> None:
     typer.echo(f"the Rerun viewer exited at once (code {code}; no display?): open {path} with: rerun {path}", err=True)
 
 
+DurationOpt = Annotated[
+    float | None,
+    typer.Option("--duration", help="Run the closure over this many seconds instead of its own (uniform time "
+                 "scaling of q(t): the same postures, each at t * DURATION / T)."),  # fmt: skip
+]
+
+
 VariantOpt = Annotated[
     int,
     typer.Option("--variant", help="The contact planner's generated grasp: 0 (from the pre-grasp itself), 1, 2, ... "

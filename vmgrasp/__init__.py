@@ -38,6 +38,7 @@ _EXPORTS = {
     "Params": "vmgrasp.params",
     "Plan": "vmgrasp.plan_file",
     "load_plan": "vmgrasp.plan_file",
+    "retimed": "vmgrasp.retiming",
     "Outcome": "vmgrasp.outcome",
     "GRASP_TYPES": "vmgrasp.grasps",
     "default_params": "vmgrasp.grasps",
