@@ -119,6 +119,18 @@ def spawn_viewer(path: Path) -> None:
     typer.echo(f"the Rerun viewer exited at once (code {code}; no display?): open {path} with: rerun {path}", err=True)
 
 
+BackendOpt = Annotated[
+    str,
+    typer.Option("--backend", help="Where trials are evaluated: threads (rollout threads here) or ray (Ray tasks; "
+                 "a local instance, or a cluster with --ray-address)."),  # fmt: skip
+]
+RayAddressOpt = Annotated[
+    str | None,
+    typer.Option("--ray-address", help="For --backend ray: auto or HOST:PORT of a running Ray cluster (default: "
+                 "start a local instance with --workers CPUs)."),  # fmt: skip
+]
+
+
 DurationOpt = Annotated[
     float | None,
     typer.Option("--duration", help="Run the closure over this many seconds instead of its own (uniform time "

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from vmgrasp.cli.options import PlannerOpt, ProtocolOpt, check_out_folder, check_planner
+from vmgrasp.cli.options import BackendOpt, PlannerOpt, ProtocolOpt, RayAddressOpt, check_out_folder, check_planner
 
 
 def sweep_command(
@@ -19,6 +19,8 @@ def sweep_command(
     quick: Annotated[bool, typer.Option("--quick", help="A reduced grid, well under a minute.")] = False,
     seed: Annotated[int, typer.Option(help="Seed of the size sweep's placement jitter.")] = 0,
     planner: PlannerOpt = "vmc",
+    backend: BackendOpt = "threads",
+    ray_address: RayAddressOpt = None,
 ) -> None:
     """Robustness sweeps: object size, pose errors and parameter changes.
 
@@ -29,11 +31,11 @@ def sweep_command(
 
     from vmgrasp.cli.progress import ResumableProgress
     from vmgrasp.sweeps import sweep
-    from vmgrasp.sweeps.runner import check_workers
+    from vmgrasp.sweeps.backends import check_backend
 
     check_planner(planner)
     check_out_folder(out)
-    check_workers(workers)
+    check_backend(backend, workers, ray_address)
     start: list[tuple[float, int]] = []
 
     with ResumableProgress(f"sweep {which}", out / "results.csv", "trials") as progress:
@@ -47,7 +49,8 @@ def sweep_command(
             progress.update(done, total, rate)
 
         result = sweep(which, out, grasp_names=tuple(grasp) if grasp else None, protocol=protocol,
-                       workers=workers, quick=quick, seed=seed, on_progress=update, planner=planner)  # fmt: skip
+                       workers=workers, quick=quick, seed=seed, on_progress=update, planner=planner,
+                       backend=backend, ray_address=ray_address)  # fmt: skip
     _print_sweep_summary(result)
 
 
@@ -93,19 +96,26 @@ def compare_command(
     workers: Annotated[int, typer.Option(help="Rollout threads.")] = 2,
     quick: Annotated[bool, typer.Option("--quick", help="The sweeps' reduced grid.")] = False,
     seed: Annotated[int, typer.Option(help="Seed of the size sweep's placement jitter.")] = 0,
+    backend: BackendOpt = "threads",
+    ray_address: RayAddressOpt = None,
 ) -> None:
     """Run the same sweep grid (or the everyday-object run) for each planner (DIR/<planner>/,
     resumable) and compare: per combination the succeeding intervals (comparison.csv, .md,
     .png), or per object which planner holds it (comparison_objects.csv, .md)."""
     from vmgrasp.cli.progress import ResumableProgress
+    from vmgrasp.sweeps.backends import check_backend
     from vmgrasp.sweeps.compare import compare
-    from vmgrasp.sweeps.runner import check_workers
 
     check_out_folder(out)
-    check_workers(workers)
+    check_backend(backend, workers, ray_address)
+    if backend != "threads" and which == "objects":
+        from vmgrasp.errors import ParameterError
+
+        raise ParameterError("compare objects runs on the threads backend only (the ray backend covers the sweeps)")
     planners = tuple(planner) if planner else ("vmc", "interp", "contact")
     with ResumableProgress(f"compare {which}", out, "trials") as progress:
         paths = compare(which, out, planners=planners, protocol=protocol, workers=workers, quick=quick, seed=seed,
-                        on_progress=lambda done, total: progress.update(done, total, ""))  # fmt: skip
+                        on_progress=lambda done, total: progress.update(done, total, ""), backend=backend,
+                        ray_address=ray_address)  # fmt: skip
     for path in paths:
         typer.echo(f"written: {path}")

@@ -205,6 +205,8 @@ def compare(
     quick: bool = False,
     seed: int = 0,
     on_progress=None,
+    backend: str = "threads",
+    ray_address: str | None = None,
 ) -> tuple[Path, ...]:
     """Run (or resume) sweep ``which`` for every planner into ``out/<planner>/`` and write the
     comparison into ``out``.
@@ -233,7 +235,8 @@ def compare(
         kinds = ("size", "pose") if which == "all" else (which,)
         for kind in kinds:
             result = sweep(kind, folder / p, protocol=protocol, workers=workers, quick=quick, seed=seed,
-                           planner=p, on_progress=on_progress)  # fmt: skip
+                           planner=p, on_progress=on_progress, backend=backend,
+                           ray_address=ray_address)  # fmt: skip
         with result.results.open(newline="") as fh:
             rows[p] = list(csv.DictReader(fh))
     folders = ", ".join(f"`{p}/`" for p in planners)

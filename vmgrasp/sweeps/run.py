@@ -12,9 +12,10 @@ from vmgrasp import __version__, grasps
 from vmgrasp.errors import UnknownNameError
 from vmgrasp.execution import get_protocol
 from vmgrasp.plan_file import PLANNERS
+from vmgrasp.sweeps.backends import check_backend, make_backend
 from vmgrasp.sweeps.plots import pose_chart, size_chart
 from vmgrasp.sweeps.report import write_report
-from vmgrasp.sweeps.runner import TrialRunner, check_workers, run_sweep
+from vmgrasp.sweeps.runner import TrialRunner, run_sweep
 from vmgrasp.sweeps.table import ResultsTable, SweepLock, check_planner
 from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals, size_points
 from vmgrasp.sweeps.trials import SWEEPS, check_grasps, params_trials, pose_series, size_trials
@@ -41,6 +42,8 @@ def sweep(
     seed: int = 0,
     on_progress: Callable[[int, int], None] | None = None,
     planner: str = "vmc",
+    backend: str = "threads",
+    ray_address: str | None = None,
 ) -> SweepOutputs:
     """Run (or resume) a sweep and write results.csv, the charts and report.md into ``out``.
 
@@ -56,6 +59,10 @@ def sweep(
         planner: what makes the plans: "vmc", the "interp" ablation or the "contact"
             baseline, whose cases each try three generated grasps and succeed when two do
             (a folder holds one planner's sweep: vmgrasp.sweeps.table.PLANNER_FILE records it).
+        backend: "threads" (rollout threads here) or "ray" (Ray tasks; vmgrasp.sweeps.backends).
+            The driver appends every batch to the table either way; both give the same table.
+        ray_address: for "ray": None starts a local instance with ``workers`` CPUs,
+            "auto" or "HOST:PORT" joins a cluster (``workers`` tasks per batch).
 
     Raises:
         UnknownNameError: unknown sweep, grasp type or protocol.
@@ -66,7 +73,7 @@ def sweep(
     if which not in (*SWEEPS, "all"):
         raise UnknownNameError("sweep", which, (*SWEEPS, "all"))
     get_protocol(protocol)
-    check_workers(workers)
+    check_backend(backend, workers, ray_address)
     names = check_grasps(tuple(grasp_names) if grasp_names is not None else grasps.names())
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
@@ -82,8 +89,12 @@ def sweep(
     with SweepLock(folder):
         table = ResultsTable.open(folder, protocol, seed)
         check_planner(folder, planner, bool(table.rows))
-        runner = TrialRunner(protocol, seed, workers, planner=planner)
-        run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
+        evaluator = make_backend(backend, workers, ray_address)
+        try:
+            runner = TrialRunner(protocol, seed, workers, planner=planner, backend=evaluator)
+            run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
+        finally:
+            evaluator.close()
         order = [t.trial_id for t in fixed] + [t.trial_id for zero, steps in pose_series(pose_grasps, quick)
                                                for t in (zero, *steps)]  # fmt: skip
         table.rewrite_sorted(order)

@@ -12,11 +12,12 @@ import mujoco
 
 from vmgrasp import __version__, grasps
 from vmgrasp.errors import ParameterError, PlanningError
-from vmgrasp.execution import Case, evaluate_many, object_from_template, perturbation
+from vmgrasp.execution import Case, object_from_template, perturbation
 from vmgrasp.outcome import Outcome
 from vmgrasp.plan_file import Plan
 from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose
+from vmgrasp.sweeps.backends import RayBackend, ThreadBackend
 from vmgrasp.sweeps.table import ResultsTable
 from vmgrasp.sweeps.trials import Trial, pose_series
 from vmgrasp.sweeps.variants import deciding, unplanned, variants_for, vote
@@ -70,6 +71,8 @@ class TrialRunner:
         planner: what makes the plans ("vmc", the "interp" ablation, or the "contact"
             baseline, whose trials each try its three generated grasps and succeed when two
             do; vmgrasp.plan_file.PLANNERS).
+        backend: where batches are evaluated (vmgrasp.sweeps.backends; default: ``workers``
+            rollout threads here).
     """
 
     def __init__(
@@ -81,8 +84,10 @@ class TrialRunner:
         overrides: Mapping[str, float] | None = None,
         pregrasp: Mapping[str, Mapping[str, Any]] | None = None,
         planner: str = "vmc",
+        backend: ThreadBackend | RayBackend | None = None,
     ) -> None:
         self.protocol = protocol
+        self.backend = backend if backend is not None else ThreadBackend(workers)
         self.planner = planner
         self.seed = seed
         self.workers = workers
@@ -151,7 +156,7 @@ class TrialRunner:
                     if len(self.variants) == 1:
                         raise
                     found[(i, v)] = unplanned(self.protocol, str(exc))
-        outcomes = evaluate_many(cases, protocol=self.protocol, nthread=self.workers)
+        outcomes = self.backend.evaluate(cases, self.protocol)
         found.update(zip(jobs, outcomes, strict=True))
         out = []
         for i, trial in enumerate(trials):

@@ -1,0 +1,65 @@
+"""The evaluation backends (vmgrasp.sweeps.backends): threads and a local Ray instance give
+the same table, and an interrupted Ray sweep resumes."""
+
+import csv
+import subprocess
+import sys
+
+import pytest
+
+from vmgrasp.errors import ParameterError, UnknownNameError
+from vmgrasp.sweeps import runner as runner_module
+from vmgrasp.sweeps import sweep
+from vmgrasp.sweeps.backends import check_backend
+
+pytest.importorskip("ray")
+
+VERSION_COLUMNS = {"vmgrasp_version", "mujoco_version"}
+
+
+def _rows(path):
+    return [{k: v for k, v in r.items() if k not in VERSION_COLUMNS} for r in csv.DictReader(open(path))]
+
+
+@pytest.fixture(scope="module")
+def threads_table(tmp_path_factory):
+    out = tmp_path_factory.mktemp("threads")
+    return _rows(sweep("all", out, quick=True, grasp_names=("lateral_pinch",), workers=2).results)
+
+
+def test_ray_gives_the_threads_table(threads_table, tmp_path):
+    result = sweep("all", tmp_path, quick=True, grasp_names=("lateral_pinch",), workers=2, backend="ray")
+    rows = _rows(result.results)
+    assert len(rows) == len(threads_table) > 5
+    assert rows == threads_table  # every outcome and measurement, trial by trial
+
+
+def test_an_interrupted_ray_sweep_resumes(threads_table, tmp_path, monkeypatch):
+    monkeypatch.setattr(runner_module, "BATCH", 1)  # batches of one trial per worker: several batches
+
+    def stop(done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sweep("all", tmp_path, quick=True, grasp_names=("lateral_pinch",), workers=2, backend="ray", on_progress=stop)
+    kept = _rows(tmp_path / "results.csv")
+    assert 0 < len(kept) < len(threads_table)  # the first batch was appended before the interruption
+    result = sweep("all", tmp_path, quick=True, grasp_names=("lateral_pinch",), workers=2, backend="ray")
+    rows = _rows(result.results)
+    assert rows == threads_table
+    assert all(r in rows for r in kept)
+
+
+def test_bad_backends_are_refused_before_anything_is_written(tmp_path):
+    with pytest.raises(UnknownNameError, match="unknown backend 'dask'; known: threads, ray"):
+        check_backend("dask", 2)
+    with pytest.raises(ParameterError, match="--ray-address is for the ray backend"):
+        check_backend("threads", 2, "auto")
+    with pytest.raises(ParameterError, match="workers must be 1 to 4096 for the ray backend"):
+        check_backend("ray", 0)
+    never = tmp_path / "never"
+    r = subprocess.run([sys.executable, "-m", "vmgrasp", "sweep", "pose", "--out", str(never), "--backend", "dask"],
+                       capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == ["error: unknown backend 'dask'; known: threads, ray"]
+    assert not never.exists()

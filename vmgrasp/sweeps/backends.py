@@ -1,0 +1,146 @@
+"""Where a batch of trials is evaluated: rollout threads in this process, or Ray tasks.
+
+Both backends take the same cases and return their outcomes in order; the driver (the
+sweep runner) appends them to the results table, so the single-writer lock and resumption
+work the same whichever evaluates. A case's outcome does not depend on which other cases
+share its batch (each rollout is its own simulation), so both give the same table.
+
+``threads`` (the default): ``vmgrasp.execution.evaluate_many`` with ``workers`` rollout
+threads (MuJoCo's own ``mujoco.rollout``, in C).
+
+``ray``: the batch is cut into chunks of ``CHUNK`` consecutive cases (the runner orders
+trials so that consecutive cases share a plan), one Ray task per chunk, each evaluating its
+chunk with one rollout thread. A task's cases travel through Ray's object store (Ray puts
+large arguments there), and the cases of one chunk that share a plan share one copy of it
+and one batched rollout. ``address`` None starts a local Ray instance with ``workers`` CPUs
+for the sweep and stops it afterwards; "auto" or "HOST:PORT" joins an existing cluster
+(``ray start --head``, ``ray up``, KubeRay), where ``workers`` is the number of tasks per
+batch in flight.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from vmgrasp.errors import ParameterError
+from vmgrasp.execution import Case, evaluate_many
+from vmgrasp.outcome import Outcome
+
+BACKENDS = ("threads", "ray")
+"""The evaluation backends, the default first."""
+
+CHUNK = 8
+"""Cases per Ray task (the runner's batch is CHUNK x workers cases: one task per worker)."""
+
+MAX_RAY_WORKERS = 4096
+"""Largest number of Ray tasks per batch a sweep may ask for."""
+
+
+class ThreadBackend:
+    """Rollout threads in this process.
+
+    Args:
+        workers: rollout threads.
+    """
+
+    name = "threads"
+
+    def __init__(self, workers: int) -> None:
+        self.workers = workers
+
+    def evaluate(self, cases: Sequence[Case], protocol: str) -> list[Outcome]:
+        """The outcomes of ``cases`` under ``protocol``, in order."""
+        return evaluate_many(cases, protocol=protocol, nthread=self.workers)
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def _evaluate_chunk(cases: list[Case], protocol: str) -> list[Outcome]:
+    """A Ray task's work: one chunk of cases with one rollout thread."""
+    return evaluate_many(cases, protocol=protocol, nthread=1)
+
+
+class RayBackend:
+    """Ray tasks, one per chunk of CHUNK cases (module docstring).
+
+    Args:
+        workers: CPUs of the local instance it starts, or tasks per batch on a cluster.
+        address: None (start a local instance), "auto" or "HOST:PORT" (join a cluster).
+
+    Raises:
+        ParameterError: Ray is not installed, or it cannot start or connect.
+    """
+
+    name = "ray"
+
+    def __init__(self, workers: int, address: str | None = None) -> None:
+        try:
+            import ray
+        except ImportError:
+            raise ParameterError("the ray backend needs Ray: pip install 'vmgrasp[ray]'") from None
+        self._ray = ray
+        self.workers = workers
+        self._owns = False
+        if not ray.is_initialized():
+            try:
+                if address is None:
+                    ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+                else:
+                    ray.init(address=address, log_to_driver=False)
+            except (ConnectionError, RuntimeError, ValueError) as exc:
+                where = "a local Ray instance" if address is None else f"the Ray cluster at {address}"
+                first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+                raise ParameterError(f"could not start or reach {where}: {first}") from None
+            self._owns = True
+        self._task = ray.remote(num_cpus=1)(_evaluate_chunk)
+
+    def evaluate(self, cases: Sequence[Case], protocol: str) -> list[Outcome]:
+        """The outcomes of ``cases`` under ``protocol``, in order (gathered by the driver)."""
+        chunks = [list(cases[i : i + CHUNK]) for i in range(0, len(cases), CHUNK)]
+        futures = [self._task.remote(chunk, protocol) for chunk in chunks]
+        return [o for part in self._ray.get(futures) for o in part]
+
+    def close(self) -> None:
+        """Stop the local instance this backend started (a joined cluster keeps running)."""
+        if self._owns and self._ray.is_initialized():
+            self._ray.shutdown()
+        self._owns = False
+
+
+def check_backend(name: str, workers: int, address: str | None = None) -> None:
+    """Refuse a backend that cannot be made, before anything is started or written.
+
+    Raises:
+        UnknownNameError: an unknown backend.
+        ParameterError: an address for the threads backend, a bad worker count, or Ray
+            not installed.
+    """
+    from vmgrasp.errors import UnknownNameError
+    from vmgrasp.sweeps.runner import check_workers
+
+    if name not in BACKENDS:
+        raise UnknownNameError("backend", str(name), BACKENDS)
+    if name == "threads":
+        if address is not None:
+            raise ParameterError("--ray-address is for the ray backend (add --backend ray)")
+        check_workers(workers)
+        return
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_RAY_WORKERS:
+        raise ParameterError(f"workers must be 1 to {MAX_RAY_WORKERS} for the ray backend, got {workers}")
+    if address is not None and (not isinstance(address, str) or not address.strip()):
+        raise ParameterError(f"--ray-address must be auto or HOST:PORT, got {address!r}")
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise ParameterError("the ray backend needs Ray: pip install 'vmgrasp[ray]'") from None
+
+
+def make_backend(name: str, workers: int, address: str | None = None) -> ThreadBackend | RayBackend:
+    """The backend called ``name`` ("threads" or "ray"), started.
+
+    Raises:
+        UnknownNameError, ParameterError: as :func:`check_backend`, or Ray unreachable.
+    """
+    check_backend(name, workers, address)
+    return ThreadBackend(workers) if name == "threads" else RayBackend(workers, address)
