@@ -63,3 +63,11 @@ def test_bad_backends_are_refused_before_anything_is_written(tmp_path):
     assert r.returncode == 2
     assert r.stderr.strip().splitlines() == ["error: unknown backend 'dask'; known: threads, ray"]
     assert not never.exists()
+
+
+def test_an_unreachable_cluster_is_one_error_and_leaves_no_folder(tmp_path, monkeypatch):
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    never = tmp_path / "never"
+    with pytest.raises(ParameterError, match="could not start or reach the Ray cluster at auto"):
+        sweep("pose", never, quick=True, grasp_names=("lateral_pinch",), backend="ray", ray_address="auto")
+    assert not never.exists()

@@ -75,7 +75,18 @@ def sweep(
     get_protocol(protocol)
     check_backend(backend, workers, ray_address)
     names = check_grasps(tuple(grasp_names) if grasp_names is not None else grasps.names())
-    folder = Path(out)
+    if planner not in PLANNERS:
+        raise UnknownNameError("planner", str(planner), PLANNERS)
+    # the backend first (a Ray instance that cannot start leaves no folder behind)
+    evaluator = make_backend(backend, workers, ray_address)
+    try:
+        return _run(which, Path(out), names, protocol, workers, quick, seed, on_progress, planner, evaluator)
+    finally:
+        evaluator.close()
+
+
+def _run(which, folder, names, protocol, workers, quick, seed, on_progress, planner, evaluator) -> SweepOutputs:
+    """The body of :func:`sweep`, its inputs checked and its backend started."""
     folder.mkdir(parents=True, exist_ok=True)
     kinds = SWEEPS if which == "all" else (which,)
     fixed = []
@@ -84,17 +95,11 @@ def sweep(
     if "params" in kinds:
         fixed += params_trials(names, quick)
     pose_grasps = names if "pose" in kinds else ()
-    if planner not in PLANNERS:
-        raise UnknownNameError("planner", str(planner), PLANNERS)
     with SweepLock(folder):
         table = ResultsTable.open(folder, protocol, seed)
         check_planner(folder, planner, bool(table.rows))
-        evaluator = make_backend(backend, workers, ray_address)
-        try:
-            runner = TrialRunner(protocol, seed, workers, planner=planner, backend=evaluator)
-            run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
-        finally:
-            evaluator.close()
+        runner = TrialRunner(protocol, seed, workers, planner=planner, backend=evaluator)
+        run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
         order = [t.trial_id for t in fixed] + [t.trial_id for zero, steps in pose_series(pose_grasps, quick)
                                                for t in (zero, *steps)]  # fmt: skip
         table.rewrite_sorted(order)
