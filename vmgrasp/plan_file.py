@@ -15,7 +15,7 @@ from vmgrasp.diagnostics import Diagnostics
 from vmgrasp.errors import PlanFileError, VmgraspError
 from vmgrasp.hand import COMMANDED_JOINTS, HAND_NAME, JOINT_NAMES, WRIST_JOINTS, j0_columns
 from vmgrasp.params import Params
-from vmgrasp.plan_schema import MAX_FILE_BYTES, MAX_JOINT_ANGLE, PLAN_SCHEMA
+from vmgrasp.plan_schema import MAX_FILE_BYTES, MAX_JOINT_ANGLE, MAX_VARIANT, PLAN_SCHEMA
 from vmgrasp.poses import Pose
 from vmgrasp.templates import Template
 
@@ -27,9 +27,6 @@ PLANNERS = ("vmc", "interp", "contact")
 """What can make a plan's q(t): the virtual-mechanism closure, its straight-interpolation
 ablation (vmgrasp.planning.interp), and the contact-point baseline
 (vmgrasp.planning.contact)."""
-
-MAX_VARIANT = 1000
-"""Largest contact-point variant (seeded start) a plan file may name."""
 
 
 @dataclass(frozen=True, eq=False)

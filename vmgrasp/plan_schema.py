@@ -11,6 +11,9 @@ from typing import Any
 
 from vmgrasp.templates import WORKSPACE  # positions within this distance [m] of the origin on each axis
 
+MAX_VARIANT = 1000
+"""Largest contact-point variant (seeded start) a plan file may name."""
+
 MAX_DURATION = 130.0
 """[s] longest plan a file may hold (the planner's max_time is at most 120 s)."""
 MAX_SAMPLES = 130_001
@@ -44,7 +47,7 @@ PLAN_SCHEMA: dict[str, Any] = {
         "hand": {"type": "string", "maxLength": 64},
         "grasp": {"type": "string", "minLength": 1, "maxLength": 64},
         "planner": {"type": "string", "maxLength": 64},
-        "variant": {"type": "integer", "minimum": 0, "maximum": 1000},
+        "variant": {"type": "integer", "minimum": 0, "maximum": MAX_VARIANT},
         "template": {
             "type": "object",
             "required": ["kind", "position", "quaternion"],

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vmgrasp.grasps import GraspType, PregraspConfig
-from vmgrasp.hand import HAND_NAME, JOINT_NAMES
+from vmgrasp.hand import JOINT_NAMES
 from vmgrasp.params import Params
 from vmgrasp.plan_file import Plan
 from vmgrasp.planning.contact_synthesis import ContactGrasp, ContactSettings, synthesise
@@ -139,18 +139,5 @@ def contact_plan(
     coupled = build_coupled_model(template, entry, params, config, palm_offset=grasp.palm_offset)
     path = contact_path(coupled, grasp, execution)
     diagnostics = compute_diagnostics(coupled, path, backend=backend)
-    plan = Plan(
-        hand=HAND_NAME,
-        grasp=entry.name,
-        template=template,
-        palm_pose=coupled.palm,
-        joint_names=JOINT_NAMES,
-        times=path.times,
-        q=coupled.hand_q(path.qpos),
-        params=params,
-        diagnostics=diagnostics.with_compute_time(time.perf_counter() - start),
-        pregrasp=coupled.config.to_dict(),
-        planner="contact",
-        variant=int(variant),
-    )
-    return plan, coupled, path, grasp
+    diagnostics = diagnostics.with_compute_time(time.perf_counter() - start)
+    return coupled.to_plan(path, diagnostics, planner="contact", variant=int(variant)), coupled, path, grasp

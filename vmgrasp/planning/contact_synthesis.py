@@ -66,8 +66,6 @@ class ContactSettings:
         skinned_geom_allowance: [m] how far a collision geom of a link with skin points may
             reach inside the shrunk surface (the phalanges' collision capsules and the
             thumb's middle-tip sphere are a few millimetres thicker than the skins there).
-        palm_contact: the palm's nearest repelled point is a contact point too (for the
-            grasps whose object rests against the palm: the wrap and the sphere grasp).
         contact_depth: [m] the grasp is synthesised on the template shrunk by this much
             (its skins planned that far inside the true surface), a squeeze built into the
             grasp as the VMC plan's ``squeeze`` is into its closure; 0: on the surface.
@@ -90,7 +88,6 @@ class ContactSettings:
     quality_weight: float = 0.02
     coupling_weight: float = 0.05
     palm_weight: float = 0.005
-    palm_contact: bool = False
     skinned_geom_allowance: float = 0.004
     contact_depth: float = 0.01
     start_clearance: float | None = 0.01
@@ -163,10 +160,6 @@ class _Problem:
         self.att_skin = np.array([a.skin for a in parts.attractions])
         self.rep_sites = np.array([model.site(r.site).id for r in parts.repulsions])
         self.rep_skin = np.array([r.skin for r in parts.repulsions])
-        self.att_names = [a.site for a in parts.attractions]
-        self.rep_names = [r.site for r in parts.repulsions]
-        palm = [i for i, r in enumerate(parts.repulsions) if r.finger == "palm"]
-        self.palm_rep = np.array(palm if settings.palm_contact else [], dtype=int)
         fingers = {a.finger for a in parts.attractions}
         self.free = [j for j, n in enumerate(JOINT_NAMES)
                      if coupled.hand_qpos[j] >= 0 and n.removeprefix("rh_")[:2].lower() in fingers]  # fmt: skip
@@ -280,13 +273,6 @@ class _Problem:
         rep = sites[self.rep_sites]
         depth = self.s.contact_depth
         gaps = signed_distance(self.template, att) + depth - self.att_skin
-        names = list(self.att_names)
-        if len(self.palm_rep):
-            palm_gaps = signed_distance(self.template, rep[self.palm_rep]) + depth - self.rep_skin[self.palm_rep]
-            k = int(np.argmin(palm_gaps))
-            gaps = np.append(gaps, palm_gaps[k])
-            att = np.vstack([att, rep[self.palm_rep[k]]])
-            names.append(self.rep_names[self.palm_rep[k]])
         rep_depth = np.maximum(0.0, self.rep_skin - depth - signed_distance(self.template, rep))
         att_depth = np.maximum(0.0, -gaps)
         start = signed_distance(self.template, self.open_rep @ rot.T + t) - self.rep_skin
@@ -294,7 +280,7 @@ class _Problem:
         geom_depth = np.maximum(0.0, -self.geom_allowance - self.geom_gaps(q, rot, t, self.hand_geoms))
         points, normals = closest_surface_point(self.template, att)
         return {"q": q, "gaps": gaps, "rep_depth": rep_depth, "geom_depth": geom_depth, "att_depth": att_depth,
-                "start": start, "points": points, "names": tuple(names),
+                "start": start, "points": points,
                 "wrench": self.wrench_residual(points, normals)}  # fmt: skip
 
     def residuals(self, x: np.ndarray) -> np.ndarray:
@@ -371,7 +357,7 @@ def synthesise(coupled: CoupledModel, variant: int = 0, settings: ContactSetting
         q=e["q"],
         palm_offset=offset,
         palm=coupled.palm.compose(offset),
-        contact_sites=e["names"],
+        contact_sites=tuple(a.site for a in coupled.parts.attractions),
         contact_points=e["points"],
         contact_gaps=e["gaps"],
         penetration=float(np.max(np.concatenate([e["rep_depth"], e["att_depth"], e["geom_depth"]]), initial=0.0)),

@@ -7,15 +7,18 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from vmgrasp.diagnostics import Diagnostics
 from vmgrasp.errors import PlanningError
 from vmgrasp.grasps import GraspType, PregraspConfig
-from vmgrasp.hand import COUPLED_FINGERS, JOINT_NAMES, ROOT_BODY, WRIST_JOINTS, lock_wrist, place_hand
+from vmgrasp.hand import COUPLED_FINGERS, HAND_NAME, JOINT_NAMES, ROOT_BODY, WRIST_JOINTS, lock_wrist, place_hand
 from vmgrasp.params import Params
+from vmgrasp.plan_file import Plan
 from vmgrasp.planning.element_table import ElementTable
 from vmgrasp.planning.mechanisms.base import MechanismParts, PreGrasp
 from vmgrasp.poses import Pose
 from vmgrasp.resources import mechanism_skeleton_path
 from vmgrasp.templates import Template
+from vmgrasp.trajectory import Trajectory
 
 START_CLEARANCE = 0.002
 """Smallest allowed distance [m] between the open hand's skin and the template at the start."""
@@ -62,6 +65,14 @@ class CoupledModel:
         ok = self.hand_qpos >= 0
         out[:, ok] = qpos[:, self.hand_qpos[ok]]
         return out
+
+    def to_plan(self, traj: Trajectory, diagnostics: Diagnostics, planner: str = "vmc", variant: int = 0) -> Plan:
+        """The plan of a path of this model's states: its hand joints over time, at this
+        model's palm, with this model's template, parameters and pre-grasp."""
+        return Plan(hand=HAND_NAME, grasp=self.grasp, template=self.template, palm_pose=self.palm,
+                    joint_names=JOINT_NAMES, times=traj.times, q=self.hand_q(traj.qpos), params=self.params,
+                    diagnostics=diagnostics, pregrasp=self.config.to_dict(), planner=planner,
+                    variant=variant)  # fmt: skip
 
 
 def _strip_to_virtual_hand(spec: mujoco.MjSpec, params: Params, wrist: dict[str, float]) -> None:

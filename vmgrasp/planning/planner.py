@@ -16,7 +16,7 @@ from vmgrasp import grasps
 from vmgrasp.diagnostics import Diagnostics
 from vmgrasp.errors import ParameterError, PlanningError, UnknownNameError
 from vmgrasp.grasps import GraspType, PregraspConfig
-from vmgrasp.hand import HAND_NAME, JOINT_NAMES
+from vmgrasp.hand import JOINT_NAMES
 from vmgrasp.mujoco_warnings import captured_warnings
 from vmgrasp.params import Params
 from vmgrasp.plan_file import PLANNERS, Plan
@@ -179,19 +179,7 @@ def plan_run(
         )
     _check_reached(diagnostics)
     diagnostics = diagnostics.with_compute_time(time.perf_counter() - start)
-    result = Plan(
-        hand=HAND_NAME,
-        grasp=entry.name,
-        template=template,
-        palm_pose=coupled.palm,
-        joint_names=JOINT_NAMES,
-        times=traj.times,
-        q=coupled.hand_q(traj.qpos),
-        params=params,
-        diagnostics=diagnostics,
-        pregrasp=coupled.config.to_dict(),
-    )
-    run = PlanningRun(result, coupled, traj)
+    run = PlanningRun(coupled.to_plan(traj, diagnostics), coupled, traj)
     if planner == "interp":
         from vmgrasp.planning.interp import interpolated
 

@@ -34,14 +34,13 @@ def vote(outcomes: Sequence[Outcome]) -> Outcome:
     succeed, with the first successful variant's measurements; otherwise it takes the first
     failed variant's status and measurements, and its reason says how many succeeded.
     """
-    if len(outcomes) == 1:
-        return outcomes[0]
+    k = deciding(outcomes)
+    chosen = outcomes[k]
+    if len(outcomes) == 1 or chosen.success:
+        return chosen
     wins = sum(o.success for o in outcomes)
-    if wins > len(outcomes) / 2:
-        return next(o for o in outcomes if o.success)
-    k, first = next((k, o) for k, o in enumerate(outcomes) if not o.success)
-    reason = f"{wins} of {len(outcomes)} generated grasps succeeded (grasp {k}: {first.reason})"
-    return dataclasses.replace(first, reason=reason)
+    reason = f"{wins} of {len(outcomes)} generated grasps succeeded (grasp {k}: {chosen.reason})"
+    return dataclasses.replace(chosen, reason=reason)
 
 
 def unplanned(protocol: str, reason: str) -> Outcome:
