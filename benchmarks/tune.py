@@ -48,6 +48,8 @@ RESULTS = Path(__file__).resolve().parent / "results" / "tuning"
 """Default parent of the output folders."""
 COLUMNS = ("candidate", "trial_id", "status", "success", "reason", "config")
 """Columns of results.csv."""
+CLOSURE_COLUMNS = ("candidate", "template_size", "closure_time", "config")
+"""Columns of closures.csv: the simulated closure time [s] of each candidate's plan per template."""
 SIZE_TOLERANCE = 1e-9
 """Template sizes closer than this [m] are the same size."""
 
@@ -206,7 +208,7 @@ def load_search(path: str | Path) -> Search:
     return Search(path.stem, entry.name, protocol, seed, description, trials, tuple(candidates))
 
 
-def read_results(path: Path) -> list[dict[str, str]]:
+def read_results(path: Path, columns: tuple[str, ...] = COLUMNS) -> list[dict[str, str]]:
     """The rows of a results table (none if it does not exist). A torn last line (an
     interrupted write) is cut off the file and ignored.
 
@@ -220,15 +222,15 @@ def read_results(path: Path) -> list[dict[str, str]]:
         text = text[: text.rfind("\n") + 1]
         write_text_atomic(path, text)
     reader = csv.DictReader(io.StringIO(text))
-    if reader.fieldnames is not None and tuple(reader.fieldnames) != COLUMNS:
+    if reader.fieldnames is not None and tuple(reader.fieldnames) != columns:
         raise SearchError(f"{path} is not a tuning results table (columns {reader.fieldnames})")
     return [row for row in reader if None not in row and None not in row.values()]
 
 
-def append_results(path: Path, rows: list[dict[str, object]]) -> None:
+def append_results(path: Path, rows: list[dict[str, object]], columns: tuple[str, ...] = COLUMNS) -> None:
     """Append rows to the results table (with its header if it is new or empty)."""
     with path.open("a", newline="") as fh:
-        writer = csv.DictWriter(fh, COLUMNS, lineterminator="\n")
+        writer = csv.DictWriter(fh, columns, lineterminator="\n")
         if fh.tell() == 0:
             writer.writeheader()
         writer.writerows(rows)
@@ -241,9 +243,11 @@ def run_candidate(
     done: dict[tuple[str, str], dict[str, object]],
     results: Path,
     advance: Callable[[int], None],
+    closures: dict[tuple[str, float], float] | None = None,
 ) -> int:
     """Run a candidate's unfinished trials, one template at a time, appending each
-    template's rows to the results table and to ``done``.
+    template's rows to the results table and to ``done``, and each plan's simulated
+    closure time to closures.csv beside it (and to ``closures``, by candidate and size).
 
     Returns:
         How many trials were run.
@@ -257,11 +261,15 @@ def run_candidate(
         pending = list({t.trial_id: t for t in group if (candidate.name, t.trial_id) not in done}.values())
         if pending:
             try:
-                runner.plan_for(pending[0])
+                closure = float(runner.plan_for(pending[0]).times[-1])
             except VmgraspError as exc:
                 outcomes = [(t, "invalid", 0, " ".join(str(exc).split())) for t in pending]
             else:
                 outcomes = [(t, o.status, int(o.success), " ".join(o.reason.split())) for t, o in runner.run(pending)]
+                if closures is not None and (candidate.name, size) not in closures:
+                    row = {"candidate": candidate.name, "template_size": size, "closure_time": closure}
+                    append_results(results.with_name("closures.csv"), [{**row, "config": config}], CLOSURE_COLUMNS)
+                    closures[(candidate.name, size)] = closure
             rows = [
                 {
                     "candidate": candidate.name,
@@ -280,20 +288,27 @@ def run_candidate(
     return ran
 
 
-def scores_markdown(search: Search, done: Mapping[tuple[str, str], Mapping[str, object]]) -> str:
-    """The scores table: per candidate held / total, the invalid starts, the recorded note."""
+def scores_markdown(
+    search: Search,
+    done: Mapping[tuple[str, str], Mapping[str, object]],
+    closures: Mapping[tuple[str, float], float] | None = None,
+) -> str:
+    """The scores table: per candidate held / total, the invalid starts, the mean and
+    longest simulated closure time of its plans (where recorded), the recorded note."""
     total = len(search.trials)
     lines = [f"# Held-out search {search.name}: {search.grasp}, protocol {search.protocol}, seed {search.seed}", ""]
     if search.description:
         lines += [" ".join(search.description.split()), ""]
-    lines += ["| candidate | held / total | invalid | recorded | |", "|---|---|---|---|---|"]
+    lines += ["| candidate | held / total | invalid | closure mean / max [s] | recorded | |", "|" + "---|" * 6]
     for c in search.candidates:
+        times = [t for (name, _), t in (closures or {}).items() if name == c.name]
+        closure = f"{sum(times) / len(times):.1f} / {max(times):.1f}" if times else ""
         rows = [done[(c.name, t.trial_id)] for t in search.trials if (c.name, t.trial_id) in done]
         held = sum(str(r["success"]) == "1" for r in rows)
         invalid = sum(r["status"] == "invalid" for r in rows)
         score = "not run" if not rows else f"{held}/{total}" if len(rows) == total else f"{held}/{len(rows)} run"
         name, mark = (f"**{c.name}**", "chosen") if c.chosen else (c.name, "")
-        lines.append(f"| {name} | {score} | {invalid if rows else ''} | {c.note} | {mark} |")
+        lines.append(f"| {name} | {score} | {invalid if rows else ''} | {closure} | {c.note} | {mark} |")
     return "\n".join(lines) + "\n"
 
 
@@ -319,6 +334,11 @@ def main(argv: list[str] | None = None) -> int:
         configs = {c.name: search.config(c) for c in search.candidates}
         rows = read_results(results)
         done = {(r["candidate"], r["trial_id"]): r for r in rows if configs.get(r["candidate"]) == r["config"]}
+        closures = {
+            (r["candidate"], float(r["template_size"])): float(r["closure_time"])
+            for r in read_results(out / "closures.csv", CLOSURE_COLUMNS)
+            if configs.get(r["candidate"]) == r["config"]
+        }
     except (SearchError, VmgraspError) as exc:
         err.print(f"error: {exc}", markup=False, highlight=False)
         return 2
@@ -327,8 +347,8 @@ def main(argv: list[str] | None = None) -> int:
         task = progress.add_task(search.name, total=len(selected) * len(search.trials))
         for c in selected:
             progress.update(task, description=f"{search.name}: {c.name}")
-            ran += run_candidate(search, c, args.workers, done, results, lambda n: progress.advance(task, n))
-    text = scores_markdown(search, done)
+            ran += run_candidate(search, c, args.workers, done, results, lambda n: progress.advance(task, n), closures)
+    text = scores_markdown(search, done, closures)
     write_text_atomic(out / "scores.md", text)
     print(text, end="")
     err.print(f"{ran} trials run in {time.perf_counter() - start:.0f} s; results in {out}", highlight=False)

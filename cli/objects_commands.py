@@ -8,7 +8,16 @@ from typing import Annotated
 
 import typer
 
-from vmgrasp.cli.options import JsonOpt, PlannerOpt, ProtocolOpt, check_parent, check_planner, check_protocol
+from vmgrasp.cli.options import (
+    BackendOpt,
+    JsonOpt,
+    PlannerOpt,
+    ProtocolOpt,
+    RayAddressOpt,
+    check_parent,
+    check_planner,
+    check_protocol,
+)
 
 objects_app = typer.Typer(help="Everyday objects: the shipped set and your own meshes.", no_args_is_help=True,
                           rich_markup_mode=None)  # fmt: skip
@@ -120,6 +129,8 @@ def objects_run(
     jitters: Annotated[int, typer.Option(help="Jittered placements per object, besides the nominal one.")] = 4,
     seed: Annotated[int, typer.Option(help="Seed of the jittered placements.")] = 0,
     planner: PlannerOpt = "vmc",
+    backend: BackendOpt = "threads",
+    ray_address: RayAddressOpt = None,
 ) -> None:
     """Every object of the set: fit, place, plan, execute at its nominal and jittered
     placements; held when the majority succeed.
@@ -132,11 +143,11 @@ def objects_run(
     from vmgrasp.cli.options import check_out_folder
     from vmgrasp.cli.progress import ResumableProgress
     from vmgrasp.errors import ParameterError
+    from vmgrasp.sweeps.backends import check_backend
     from vmgrasp.sweeps.object_run import Jitter, run_objects
-    from vmgrasp.sweeps.runner import check_workers
 
     check_out_folder(out)
-    check_workers(workers)
+    check_backend(backend, workers, ray_address)
     check_protocol(protocol)
     if not 0 <= jitters <= 50:
         raise ParameterError(f"--jitters must be 0 to 50, got {jitters}")
@@ -147,7 +158,8 @@ def objects_run(
     with ResumableProgress("objects", out / "results.csv", "objects") as progress:
         result = run_objects(out, objects_dir=objects_dir, only=only, protocol=protocol, workers=workers, seed=seed,
                              jitter=Jitter(count=jitters), on_progress=progress.update,
-                             settings=PlanSettings(planner=planner))  # fmt: skip
+                             settings=PlanSettings(planner=planner), backend=backend,
+                             ray_address=ray_address)  # fmt: skip
     from vmgrasp.sweeps.object_report import held_by_object
 
     per = held_by_object(result.rows)

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from typer.core import TyperGroup
 
-from vmgrasp.cli.options import JsonOpt, PlannerOpt, check_parent, check_planner
+from vmgrasp.cli.options import BackendOpt, JsonOpt, PlannerOpt, RayAddressOpt, check_parent, check_planner
 
 
 class _TrialByDefault(TyperGroup):
@@ -121,7 +121,9 @@ def pipeline_run(
     all_: Annotated[bool, typer.Option("--all", help="Run every shipped object.")] = False,
     trials: Annotated[int, typer.Option(help="Trials per object.")] = 5,
     seed: Annotated[int, typer.Option(help="Seed of the run; trial t is seeded seed x 1000 + t.")] = 0,
-    workers: Annotated[int, typer.Option(help="Worker processes (1: in this process).")] = 2,
+    workers: Annotated[
+        int, typer.Option(help="Worker processes (1: in this process); with --backend ray, Ray CPUs or tasks.")
+    ] = 2,
     truth: Annotated[
         bool, typer.Option("--truth", help="Skip perception: the real mesh's own fit at its real pose.")
     ] = False,
@@ -129,6 +131,8 @@ def pipeline_run(
         Path | None, typer.Option("--compare", help="A run of the other perception to set beside this one.")
     ] = None,
     planner: PlannerOpt = "vmc",
+    backend: BackendOpt = "threads",
+    ray_address: RayAddressOpt = None,
 ) -> None:
     """Many trials: each object of the set at seeded random poses, seen by the depth camera,
     fitted, placed, planned and grasped.
@@ -143,8 +147,8 @@ def pipeline_run(
     from vmgrasp.cli.options import check_out_folder, fail
     from vmgrasp.cli.progress import ResumableProgress
     from vmgrasp.errors import VmgraspError
+    from vmgrasp.sweeps.backends import check_backend
     from vmgrasp.sweeps.pipeline_run import MAX_TRIALS, PAPER_SET, PAPER_SUCCESSES, PAPER_TRIALS, run_pipeline
-    from vmgrasp.sweeps.runner import check_workers
 
     if all_ and only:
         fail("give --all or --object, not both")
@@ -152,7 +156,7 @@ def pipeline_run(
         fail(f"--trials must be 1 to {MAX_TRIALS}, got {trials}")
     names = list(objects.names()) if all_ else list(only) if only else list(PAPER_SET)
     try:
-        check_workers(workers)
+        check_backend(backend, workers, ray_address)
         for name in names:
             objects.load(name)
     except VmgraspError as exc:
@@ -170,7 +174,8 @@ def pipeline_run(
     start = time.perf_counter()
     with ResumableProgress("pipeline", out / "results.csv", "trials") as progress:
         result = run_pipeline(out, objects=names, trials=trials, seed=seed, workers=workers, settings=settings,
-                              on_progress=progress.update, compare=compare)  # fmt: skip
+                              on_progress=progress.update, compare=compare, backend=backend,
+                              ray_address=ray_address)  # fmt: skip
     n, ok = len(result.rows), result.successes
     typer.echo(f"succeeded {ok} of {n} trials ({100 * ok / max(1, n):.1f} %; the paper: {PAPER_SUCCESSES} of "
                f"{PAPER_TRIALS}), in {time.perf_counter() - start:.0f} s; report: {result.report}")  # fmt: skip

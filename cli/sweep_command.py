@@ -108,10 +108,6 @@ def compare_command(
 
     check_out_folder(out)
     check_backend(backend, workers, ray_address)
-    if backend != "threads" and which == "objects":
-        from vmgrasp.errors import ParameterError
-
-        raise ParameterError("compare objects runs on the threads backend only (the ray backend covers the sweeps)")
     planners = tuple(planner) if planner else ("vmc", "interp", "contact")
     with ResumableProgress(f"compare {which}", out, "trials") as progress:
         paths = compare(which, out, planners=planners, protocol=protocol, workers=workers, quick=quick, seed=seed,

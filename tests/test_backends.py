@@ -1,5 +1,6 @@
 """The evaluation backends (vmgrasp.sweeps.backends): threads and a local Ray instance give
-the same table, and an interrupted Ray sweep resumes."""
+the same table (sweeps, object runs, pipeline batches), and an interrupted Ray sweep or
+object run resumes."""
 
 import csv
 import subprocess
@@ -11,6 +12,8 @@ from vmgrasp.errors import ParameterError, UnknownNameError
 from vmgrasp.sweeps import runner as runner_module
 from vmgrasp.sweeps import sweep
 from vmgrasp.sweeps.backends import check_backend
+from vmgrasp.sweeps.object_run import Jitter, run_objects
+from vmgrasp.sweeps.pipeline_run import run_pipeline
 
 pytest.importorskip("ray")
 
@@ -71,3 +74,50 @@ def test_an_unreachable_cluster_is_one_error_and_leaves_no_folder(tmp_path, monk
     with pytest.raises(ParameterError, match="could not start or reach the Ray cluster at auto"):
         sweep("pose", never, quick=True, grasp_names=("lateral_pinch",), backend="ray", ray_address="auto")
     assert not never.exists()
+
+
+OBJECTS = ["ycb_apple", "ycb_gelatin_box", "ycb_tomato_soup_can"]
+
+
+@pytest.fixture(scope="module")
+def threads_objects(tmp_path_factory):
+    out = tmp_path_factory.mktemp("objects_threads")
+    return _rows(run_objects(out, only=OBJECTS, jitter=Jitter(count=1), workers=2).folder / "results.csv")
+
+
+def test_an_object_run_on_ray_gives_the_threads_table(threads_objects, tmp_path):
+    result = run_objects(tmp_path, only=OBJECTS, jitter=Jitter(count=1), workers=2, backend="ray")
+    rows = _rows(tmp_path / "results.csv")
+    assert [r["trial_id"] for r in rows] == [f"{n}/{t}" for n in OBJECTS for t in (0, 1)]  # sorted at the end
+    assert rows == threads_objects
+    assert "| ycb_apple | " in result.report.read_text()
+
+
+def test_an_interrupted_ray_object_run_resumes(threads_objects, tmp_path):
+    def stop(done, total, name):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):  # stopped when the first object's rows are in
+        run_objects(tmp_path, only=OBJECTS, jitter=Jitter(count=1), workers=2, backend="ray", on_progress=stop)
+    kept = _rows(tmp_path / "results.csv")
+    assert len(kept) == 2 and all(r in threads_objects for r in kept)
+    run_objects(tmp_path, only=OBJECTS, jitter=Jitter(count=1), workers=2, backend="ray")
+    assert _rows(tmp_path / "results.csv") == threads_objects
+
+
+def test_a_pipeline_batch_on_ray_gives_the_rows_of_one_process(tmp_path):
+    here = run_pipeline(tmp_path / "here", objects=OBJECTS[:2], trials=1, seed=1, workers=1)
+    ray = run_pipeline(tmp_path / "ray", objects=OBJECTS[:2], trials=1, seed=1, workers=2, backend="ray")
+    same = [k for k in here.rows[0] if k not in {"seconds", *VERSION_COLUMNS}]
+    assert [[r[k] for k in same] for r in ray.rows] == [[r[k] for k in same] for r in here.rows]
+    assert [r["trial_id"] for r in ray.rows] == ["ycb_apple/0", "ycb_gelatin_box/0"]
+
+
+def test_object_and_pipeline_commands_refuse_a_bad_backend_before_writing(tmp_path):
+    for command in (["objects", "run"], ["pipeline", "run"], ["compare", "objects"]):
+        never = tmp_path / "never"
+        r = subprocess.run([sys.executable, "-m", "vmgrasp", *command, "--out", str(never), "--backend", "dask"],
+                           capture_output=True, text=True, timeout=120)  # fmt: skip
+        assert r.returncode == 2, command
+        assert r.stderr.strip().splitlines() == ["error: unknown backend 'dask'; known: threads, ray"], command
+        assert not never.exists()

@@ -45,17 +45,18 @@ def test_repulsive_force_combines_spring_and_damping():
 @pytest.mark.parametrize(
     "grasp, finger, phalanx, expected",
     [
-        # medium wrap: k0 0.05, alpha 1.5, beta 0.5; i = 1 little ... 5 thumb; j = 1 distal ... 3 proximal
-        ("medium_wrap", "th", "distal", 0.05 * 1.5),
-        ("medium_wrap", "lf", "distal", 0.05),
-        ("medium_wrap", "lf", "proximal", 0.025),
-        ("medium_wrap", "ff", "middle", 0.05 * 1.5**0.75 * 0.5**0.5),
-        ("medium_wrap", "mf", "proximal", 0.05 * 1.5**0.5 * 0.5),
+        # medium wrap: k0 0.2 (the pace search's; the paper's 0.05), alpha 1.5, beta 0.5;
+        # i = 1 little ... 5 thumb; j = 1 distal ... 3 proximal
+        ("medium_wrap", "th", "distal", 0.2 * 1.5),
+        ("medium_wrap", "lf", "distal", 0.2),
+        ("medium_wrap", "lf", "proximal", 0.1),
+        ("medium_wrap", "ff", "middle", 0.2 * 1.5**0.75 * 0.5**0.5),
+        ("medium_wrap", "mf", "proximal", 0.2 * 1.5**0.5 * 0.5),
         # power sphere: alpha 1, beta 0.1
         ("power_sphere", "th", "middle", 0.05 * 0.1**0.5),
         ("power_sphere", "rf", "proximal", 0.005),
-        # lateral pinch: k0 0.1, alpha = beta = 1
-        ("lateral_pinch", "ff", "proximal", 0.1),
+        # lateral pinch: k0 0.05 (the pace search's; the paper's 0.1), alpha = beta = 1
+        ("lateral_pinch", "ff", "proximal", 0.05),
     ],
 )
 def test_stiffness_table(grasp, finger, phalanx, expected):

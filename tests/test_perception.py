@@ -226,7 +226,9 @@ def test_pipeline_trial_end_to_end():
     assert trial.template.kind == "sphere"
     assert trial.fit_errors.centre < 0.005
     assert abs(trial.fit_errors.sizes["diameter"]) < 0.008
-    assert trial.outcome.height_gained > 0.09
+    # carried up 8.9 cm of the 10 cm lift (the judge asks 8 cm): with the faster closures of
+    # issue 14 the apple slides about 1 cm in the hand, where it slid under 1 cm before
+    assert trial.outcome.height_gained > 0.085
     again = run_trial("ycb_apple", seed=3)
     assert again.yaw == trial.yaw and again.outcome.height_gained == pytest.approx(trial.outcome.height_gained)
 

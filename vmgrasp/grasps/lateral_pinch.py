@@ -58,8 +58,13 @@ ENTRY = GraspType(
     mechanism="vmgrasp.planning.mechanisms.lateral_pinch:LateralPinch",
     pregrasp=LateralPinchPregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.1, alpha=1.0, beta=1.0, c0=0.05, c1=0.1, d=0.005),
-    project_params=dict(squeeze=0.012),
+    project_params=dict(squeeze=0.012, k0=0.05, c_joint=4e-5, settle_speed=0.05),
     project_sources={
+        "k0": "closure pace (benchmarks/tuning/lateral_pinch_pace.toml, 144 held-out cases): 129/144 held in 3.9 s "
+        "mean simulated closure against 126/144 in 10.8 s with the paper's 0.1 N/m and the earlier c_joint 1e-4, "
+        "settle_speed 0.02; stiffer pulls (0.15-0.2 N/m) held 98-106/144",
+        "c_joint": "with k0 (same held-out search): the virtual hand's joint damping made the slow end of the closure",
+        "settle_speed": "with k0 (same held-out search)",
         "squeeze": "chosen by lifting the matched boxes; above about 11 mm the rest-length cap decides on boxes "
         "up to 2.5 cm",
     },

@@ -37,8 +37,13 @@ ENTRY = GraspType(
     mechanism="vmgrasp.planning.mechanisms.medium_wrap:MediumWrap",
     pregrasp=MediumWrapPregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01),
-    project_params=dict(squeeze=0.025),
+    project_params=dict(squeeze=0.025, k0=0.2, c_joint=4e-5, settle_speed=0.05),
     project_sources={
+        "k0": "closure pace (benchmarks/tuning/medium_wrap_pace.toml, 42 held-out cases): 38/42 held in 5.6 s "
+        "mean simulated closure against 37/42 in 15.9 s with the paper's 0.05 N/m and the earlier c_joint 1e-4, "
+        "settle_speed 0.02; k0 0.15 / 0.3 held 38/42 in 5.9 / 6.4 s",
+        "c_joint": "with k0 (same held-out search): the virtual hand's joint damping made the slow end of the closure",
+        "settle_speed": "with k0 (same held-out search)",
         "squeeze": "held-out 4 and 6 cm templates (benchmarks/tuning/medium_wrap_squeeze.toml): 29/30 held at "
         "20-30 mm against 28/30 at 15 mm; at friction 0.7 the matched 5 / 7 cm wraps hold 0.8 / 0.6 kg against "
         "0.45 / under 0.45 kg at 15 mm (earlier: 4-15 mm tried on the matched objects; 4 mm only cages)",

@@ -35,8 +35,14 @@ ENTRY = GraspType(
     mechanism="vmgrasp.planning.mechanisms.power_sphere:PowerSphere",
     pregrasp=PowerSpherePregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01),
-    project_params=dict(squeeze=0.02, palm_gap=0.012, spread=0.35, thumb_rotation=0.9),
+    project_params=dict(squeeze=0.02, palm_gap=0.012, spread=0.35, thumb_rotation=0.9, c0=0.075, c_joint=4e-5,
+                        settle_speed=0.05),  # fmt: skip
     project_sources={
+        "c0": "closure pace (benchmarks/tuning/power_sphere_pace.toml, 168 held-out cases): 142/168 held in 9.2 s "
+        "mean simulated closure against 132/168 in 20.0 s with the paper's 0.15 N*s/m and the earlier c_joint 1e-4, "
+        "settle_speed 0.02; a stiffer pull (k0 0.15-0.2) closed in 6.8-7.0 s but held 136-139/168",
+        "c_joint": "with c0 (same held-out search): the virtual hand's joint damping made the slow end of the closure",
+        "settle_speed": "with c0 (same held-out search)",
         "squeeze": "held-out 6 and 8 cm spheres, smaller and displaced: 16/22 held at 20 mm, 10 at 15 mm, "
         "14 at 25-30 mm",
         "palm_gap": "held-out 6 and 8 cm templates: 28/28 size and pose cases held against 24/28 at 15 mm",

@@ -26,38 +26,44 @@ def repulsion_energy(coupled: CoupledModel, data: mujoco.MjData) -> float:
     return float(np.sum(force_laws.relu_spring_energy(dist, table.rep_rest, table.rep_k)))
 
 
-def total_energy(coupled: CoupledModel, data: mujoco.MjData) -> float:
-    """Kinetic energy plus every spring potential [J] at the state in ``data`` (after mj_forward)."""
-    return float(data.energy[0] + data.energy[1]) + repulsion_energy(coupled, data)
-
-
 def compute_diagnostics(coupled: CoupledModel, traj: Trajectory, *, backend: str) -> Diagnostics:
-    """Replay the trajectory and measure it."""
+    """Replay the trajectory and measure it.
+
+    Only the MuJoCo calls run per sample (kinematics, energies); the site positions are
+    gathered and every distance, gap and energy is computed on all samples at once.
+    """
     model = coupled.model
     data = mujoco.MjData(model)
     parts = coupled.parts
     core = parts.core
-    att_sites = [model.site(a.site).id for a in parts.attractions]
+    table = coupled.table
+    att_sites = np.array([model.site(a.site).id for a in parts.attractions], dtype=np.int64)
     att_skin = np.array([a.skin for a in parts.attractions])
-    rep_sites = coupled.table.rep_site
-    rep_rest = coupled.table.rep_rest
-    energies = np.zeros(len(traj.times))
-    arrival: dict[str, float | None] = {a.site: None for a in parts.attractions}
-    violation = 0.0
-    for k, t in enumerate(traj.times):
+    rep_sites = table.rep_site
+    n = len(traj.times)
+    att_pos = np.zeros((n, len(att_sites), 3))
+    rep_pos = np.zeros((n, len(rep_sites), 3))
+    mujoco_energy = np.zeros(n)
+    for k in range(n):
         data.qpos[:] = traj.qpos[k]
         data.qvel[:] = traj.qvel[k]
         mujoco.mj_fwdPosition(model, data)
         mujoco.mj_fwdVelocity(model, data)
         mujoco.mj_energyPos(model, data)
         mujoco.mj_energyVel(model, data)
-        energies[k] = total_energy(coupled, data)
-        gaps = core.distance(data.site_xpos[att_sites]) - core.surface - att_skin
-        for a, gap in zip(parts.attractions, gaps, strict=True):
-            if arrival[a.site] is None and gap <= ARRIVAL_GAP:
-                arrival[a.site] = float(t)
-        rep_dist = core.distance(data.site_xpos[rep_sites])
-        violation = max(violation, float(np.max(rep_rest - rep_dist, initial=0.0)))
+        mujoco_energy[k] = data.energy[0] + data.energy[1]
+        att_pos[k] = data.site_xpos[att_sites]
+        rep_pos[k] = data.site_xpos[rep_sites]
+    rep_dist = core.distance(rep_pos)  # (n, nrep)
+    energies = mujoco_energy + np.sum(force_laws.relu_spring_energy(rep_dist, table.rep_rest, table.rep_k), axis=1)
+    all_gaps = core.distance(att_pos) - core.surface - att_skin  # (n, natt)
+    arrived = all_gaps <= ARRIVAL_GAP
+    first = np.argmax(arrived, axis=0)
+    arrival: dict[str, float | None] = {
+        a.site: float(traj.times[first[i]]) if arrived[first[i], i] else None for i, a in enumerate(parts.attractions)
+    }
+    violation = max(0.0, float(np.max(table.rep_rest - rep_dist, initial=0.0)))
+    gaps, rep_dist = all_gaps[-1], rep_dist[-1]
     final_gap = {a.site: float(g) for a, g in zip(parts.attractions, gaps, strict=True)}
     penetration: dict[str, float] = {}
     for rep, dist in zip(parts.repulsions, rep_dist, strict=True):

@@ -8,6 +8,10 @@ share its batch (each rollout is its own simulation), so both give the same tabl
 ``threads`` (the default): ``vmgrasp.execution.evaluate_many`` with ``workers`` rollout
 threads (MuJoCo's own ``mujoco.rollout``, in C).
 
+The object runs and the pipeline batches use Ray differently (``RayBackend.map_unordered``):
+one task per object (fit, place, plan and evaluate its trials) or per pipeline trial, each
+result handed back to the driver as it finishes, which appends it.
+
 ``ray``: the batch is cut into chunks of ``CHUNK`` consecutive cases (the runner orders
 trials so that consecutive cases share a plan), one Ray task per chunk, each evaluating its
 chunk with one rollout thread. A task's cases travel through Ray's object store (Ray puts
@@ -20,7 +24,8 @@ batch in flight.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
 
 from vmgrasp.errors import ParameterError
 from vmgrasp.execution import Case, evaluate_many
@@ -100,6 +105,20 @@ class RayBackend:
         chunks = [list(cases[i : i + CHUNK]) for i in range(0, len(cases), CHUNK)]
         futures = [self._task.remote(chunk, protocol) for chunk in chunks]
         return [o for part in self._ray.get(futures) for o in part]
+
+    def map_unordered(self, fn: Callable[..., Any], calls: Sequence[tuple]) -> Iterator[Any]:
+        """``fn(*args)`` for every ``args`` in ``calls``, one Ray task (one CPU) each; the
+        results as the tasks finish, in any order. Closing the iterator early (an error or
+        an interruption in the driver) cancels the tasks not yet finished."""
+        task = self._ray.remote(num_cpus=1)(fn)
+        pending = [task.remote(*args) for args in calls]
+        try:
+            while pending:
+                done, pending = self._ray.wait(pending, num_returns=1)
+                yield self._ray.get(done[0])
+        finally:
+            for ref in pending:
+                self._ray.cancel(ref, force=True)
 
     def close(self) -> None:
         """Stop the local instance this backend started (a joined cluster keeps running)."""

@@ -229,7 +229,8 @@ def compare(
             raise UnknownNameError("planner", str(p), PLANNERS)
     folder = Path(out)
     if which == "objects":
-        return compare_objects(folder, planners, protocol=protocol, workers=workers, seed=seed)
+        return compare_objects(folder, planners, protocol=protocol, workers=workers, seed=seed, backend=backend,
+                               ray_address=ray_address)  # fmt: skip
     rows = {}
     for p in planners:
         kinds = ("size", "pose") if which == "all" else (which,)
@@ -254,11 +255,14 @@ def compare_objects(
     workers: int = 2,
     seed: int = 0,
     only: Sequence[str] | None = None,
+    backend: str = "threads",
+    ray_address: str | None = None,
 ) -> tuple[Path, ...]:
     """The everyday-object run (vmgrasp.sweeps.object_run) for each planner into
     ``folder/<planner>/`` (resumable), and per object which planner holds it:
     comparison_objects.csv (planner, object, template, trials succeeded, trials, held) and
-    comparison_objects.md. ``only``: these objects instead of the shipped set."""
+    comparison_objects.md. ``only``: these objects instead of the shipped set; ``backend``,
+    ``ray_address``: as for vmgrasp.sweeps.object_run.run_objects."""
     import mujoco
 
     from vmgrasp import __version__
@@ -269,7 +273,8 @@ def compare_objects(
     per: dict[str, dict[str, dict]] = {}
     for p in planners:
         settings = PlanSettings(planner=p)
-        result = run_objects(folder / p, protocol=protocol, workers=workers, seed=seed, settings=settings, only=only)
+        result = run_objects(folder / p, protocol=protocol, workers=workers, seed=seed, settings=settings, only=only,
+                             backend=backend, ray_address=ray_address)  # fmt: skip
         per[p] = held_by_object(result.rows)
     names = [n for n in per[planners[0]] if all(n in per[p] for p in planners)]
     buf = io.StringIO()

@@ -32,7 +32,6 @@ from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose, quat_from_axis_angle
 from vmgrasp.sweeps.object_grasp import ObjectGrasp, prepare
 from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
-from vmgrasp.sweeps.runner import check_workers
 from vmgrasp.sweeps.table import ResultsTable, SweepLock, check_planner
 from vmgrasp.sweeps.variants import unplanned, variants_for, vote
 
@@ -190,6 +189,24 @@ def run_object_trials(
     return grasp, list(zip(offsets, outcomes, strict=True))
 
 
+def object_rows(
+    obj: EverydayObject,
+    subset: str,
+    protocol: str,
+    jitter: Jitter,
+    seed: int,
+    rules: PlacementRules | None,
+    settings: PlanSettings | None,
+    *,
+    workers: int = 1,
+) -> list[dict[str, object]]:
+    """One object's results rows (nominal trial first): :func:`run_object_trials` with
+    ``workers`` rollout threads. A plain function of picklable values: a Ray task runs it."""
+    grasp, results = run_object_trials(obj, protocol=protocol, jitter=jitter, seed=seed, workers=workers,
+                                       rules=rules, settings=settings)  # fmt: skip
+    return [_row(obj, subset, t, o, protocol, seed, grasp, outcome) for t, (o, outcome) in enumerate(results)]
+
+
 def run_objects(
     out: str | Path,
     *,
@@ -202,6 +219,8 @@ def run_objects(
     rules: PlacementRules | None = None,
     settings: PlanSettings | None = None,
     on_progress: Callable[[int, int, str], None] | None = None,
+    backend: str = "threads",
+    ray_address: str | None = None,
 ) -> ObjectRunOutputs:
     """Run (or resume) the object run into ``out`` and write its report.
 
@@ -210,23 +229,32 @@ def run_objects(
         objects_dir: a folder of the user's objects (vmgrasp.objects.load_set) instead of the shipped set.
         only: object names to run (default: all of the set).
         protocol: "lift" or "shake6".
-        workers: rollout threads.
+        workers: rollout threads (threads backend), or Ray CPUs / tasks in flight (ray backend).
         seed: seed of the jittered placements.
         jitter: the jittered placements.
         rules: the placement rule's numbers.
         settings: per grasp type, pre-grasp fields and parameters to plan with (a tuning candidate).
-        on_progress: called with (objects done, objects in the run, last object's name).
+        on_progress: called with (objects done, objects in the run, last object's name);
+            first, on a resumed run, with the objects found done.
+        backend: "threads" (the objects one after another, each object's trials in rollout
+            threads) or "ray" (one Ray task per object; vmgrasp.sweeps.backends). The
+            results table is the same.
+        ray_address: for the ray backend, "auto" or "HOST:PORT" of a running cluster
+            (default: a local instance with ``workers`` CPUs).
 
     Raises:
-        UnknownNameError: an unknown protocol or object name.
+        UnknownNameError: an unknown protocol, object name or backend.
+        ParameterError: a bad worker count, or a Ray cluster that cannot be reached (nothing
+            is written then).
         SweepError: the folder holds a run of another protocol or seed, or is being written.
         TemplateError: a bad objects folder.
     """
+    from vmgrasp.sweeps.backends import check_backend, make_backend
     from vmgrasp.sweeps.object_report import write_report
 
     start = time.perf_counter()
     get_protocol(protocol)
-    check_workers(workers)
+    check_backend(backend, workers, ray_address)
     jitter = jitter or Jitter()
     if objects_dir is not None:
         objs = load_set(objects_dir)
@@ -239,27 +267,38 @@ def run_objects(
         by_name = {o.name: o for o in objs}
         objs = [by_name[n] if n in by_name else load(n) for n in only]
         subsets = {o.name: subsets.get(o.name, "user") for o in objs}
+    ray = make_backend(backend, workers, ray_address) if backend == "ray" else None
     folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
     trials = jitter.count + 1
-    with SweepLock(folder):
-        table = ResultsTable.open(folder, protocol, seed, COLUMNS)
-        check_planner(folder, (settings or PlanSettings()).planner, bool(table.rows))
-        for k, obj in enumerate(objs):
-            if all(f"{obj.name}/{t}" in table.rows for t in range(trials)):
-                if on_progress is not None:
-                    on_progress(k + 1, len(objs), obj.name)
-                continue
-            grasp, results = run_object_trials(obj, protocol=protocol, jitter=jitter, seed=seed, workers=workers,
-                                               rules=rules, settings=settings)  # fmt: skip
-            table.append([_row(obj, subsets[obj.name], t, o, protocol, seed, grasp, outcome)
-                          for t, (o, outcome) in enumerate(results)])  # fmt: skip
-            if on_progress is not None:
-                on_progress(k + 1, len(objs), obj.name)
-        order = [f"{o.name}/{t}" for o in objs for t in range(trials)]
-        table.rewrite_sorted(order)
-        rows = [table.rows[i] for i in order if i in table.rows]
-        wall = time.perf_counter() - start
-        report, pictures = write_report(folder, rows, objs, protocol=protocol, seed=seed, jitter=jitter,
-                                        wall_time=wall)  # fmt: skip
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with SweepLock(folder):
+            table = ResultsTable.open(folder, protocol, seed, COLUMNS)
+            check_planner(folder, (settings or PlanSettings()).planner, bool(table.rows))
+            todo = [o for o in objs if not all(f"{o.name}/{t}" in table.rows for t in range(trials))]
+            done = len(objs) - len(todo)
+            if done and on_progress is not None:
+                on_progress(done, len(objs), f"{done} done before")
+            calls = [(obj, subsets[obj.name], protocol, jitter, seed, rules, settings) for obj in todo]
+            if ray is None:
+                finished = (object_rows(*call, workers=workers) for call in calls)
+            else:
+                finished = ray.map_unordered(object_rows, calls)
+            try:
+                for object_done in finished:
+                    table.append(object_done)
+                    done += 1
+                    if on_progress is not None:
+                        on_progress(done, len(objs), str(object_done[0]["object"]))
+            finally:
+                finished.close()
+            order = [f"{o.name}/{t}" for o in objs for t in range(trials)]
+            table.rewrite_sorted(order)
+            rows = [table.rows[i] for i in order if i in table.rows]
+            wall = time.perf_counter() - start
+            report, pictures = write_report(folder, rows, objs, protocol=protocol, seed=seed, jitter=jitter,
+                                            wall_time=wall)  # fmt: skip
+    finally:
+        if ray is not None:
+            ray.close()
     return ObjectRunOutputs(folder, rows, report, pictures, wall)

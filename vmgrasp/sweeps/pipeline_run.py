@@ -23,9 +23,9 @@ import mujoco
 from vmgrasp import __version__
 from vmgrasp.errors import ParameterError
 from vmgrasp.objects import load
+from vmgrasp.sweeps.backends import RayBackend, check_backend, make_backend
 from vmgrasp.sweeps.object_run import ObjectRunOutputs
 from vmgrasp.sweeps.pipeline import PipelineSettings, PipelineTrial, run_trial
-from vmgrasp.sweeps.runner import check_workers
 from vmgrasp.sweeps.table import ResultsTable, SweepError, SweepLock, check_planner
 
 
@@ -174,6 +174,8 @@ def run_pipeline(
     settings: PipelineSettings | None = None,
     on_progress: Callable[[int, int, str], None] | None = None,
     compare: str | Path | None = None,
+    backend: str = "threads",
+    ray_address: str | None = None,
 ) -> PipelineRunOutputs:
     """Run (or resume) a pipeline batch into ``out`` and write its report.
 
@@ -188,25 +190,41 @@ def run_pipeline(
             first, on a resumed run, with the trials found done.
         compare: the folder of a run of the other perception (camera / truth) over the
             same trials: the report then sets the two side by side, trial by trial.
+        backend: "threads" (this machine: ``workers`` processes) or "ray" (one Ray task per
+            trial, on a local instance with ``workers`` CPUs or the cluster at
+            ``ray_address``; vmgrasp.sweeps.backends). The results table is the same.
+        ray_address: for the ray backend, "auto" or "HOST:PORT" of a running cluster.
 
     Raises:
-        ParameterError: a bad trial or worker count, or no objects.
-        UnknownNameError: an unknown object name.
+        ParameterError: a bad trial or worker count, no objects, or a Ray cluster that
+            cannot be reached (nothing is written then).
+        UnknownNameError: an unknown object name or backend.
         SweepError: the folder holds a run of another seed, protocol or perception, or is being written.
     """
-    from vmgrasp.sweeps.pipeline_report import write_report
-
     start = time.perf_counter()
     if isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= MAX_TRIALS:
         raise ParameterError(f"trials must be 1 to {MAX_TRIALS}, got {trials}")
-    check_workers(workers)
+    check_backend(backend, workers, ray_address)
     settings = settings or PipelineSettings()
     specs = list(dict.fromkeys(str(o) for o in (objects if objects is not None else PAPER_SET)))
     if not specs:
         raise ParameterError("no objects to run")
     named = {load(s).name: s for s in specs}  # an unknown name is refused before any work
     order = [f"{n}/{t}" for n in named for t in range(trials)]
-    folder = Path(out)
+    ray = make_backend(backend, workers, ray_address) if backend == "ray" else None
+    try:
+        return _run(Path(out), named, order, trials, seed, workers, settings, on_progress, compare, ray, start)
+    finally:
+        if ray is not None:
+            ray.close()
+
+
+def _run(folder: Path, named: dict[str, str], order: list[str], trials: int, seed: int, workers: int,
+         settings: PipelineSettings, on_progress: Callable[[int, int, str], None] | None,
+         compare: str | Path | None, ray: RayBackend | None, start: float) -> PipelineRunOutputs:  # fmt: skip
+    """run_pipeline's body, once the backend is up: the folder, the trials, the report."""
+    from vmgrasp.sweeps.pipeline_report import write_report
+
     folder.mkdir(parents=True, exist_ok=True)
     with SweepLock(folder):
         table = ResultsTable.open(folder, settings.protocol, seed, COLUMNS)
@@ -228,7 +246,14 @@ def run_pipeline(
             if on_progress is not None:
                 on_progress(done, len(order), f"{row['trial_id']} {row['status']}")
 
-        if workers == 1 or len(todo) <= 1:
+        if ray is not None:
+            rows = ray.map_unordered(run_one, [(name, t, seed, settings) for name, t in todo])
+            try:
+                for row in rows:
+                    finished(row)
+            finally:
+                rows.close()
+        elif workers == 1 or len(todo) <= 1:
             for name, t in todo:
                 finished(run_one(name, t, seed, settings))
         else:

@@ -1,0 +1,41 @@
+"""The closure's pace: simulated time of the matched closures, and the element that sets it.
+
+These are properties of the plans (simulated seconds), not wall-clock timings.
+"""
+
+import numpy as np
+import pytest
+
+import vmgrasp
+from vmgrasp import grasps
+
+MATCHED = {"medium_wrap": 0.05, "power_sphere": 0.07, "lateral_pinch": 0.02}
+
+
+def travel_done_at(plan: vmgrasp.Plan, fraction: float) -> float:
+    """Time [s] by which ``fraction`` of the joints' total travel (sum of |dq|) is done."""
+    travel = np.abs(np.diff(plan.q, axis=0)).sum(axis=1)
+    done = np.concatenate([[0.0], np.cumsum(travel)]) / travel.sum()
+    return float(plan.times[np.searchsorted(done, fraction)])
+
+
+@pytest.mark.parametrize("grasp", sorted(MATCHED))
+def test_matched_closures_settle_within_ten_seconds(grasp):
+    # simulated seconds; with the defaults before the pace search the closures took 14-24 s,
+    # 90 % of the travel done after 8-12 s (benchmarks/results/closure_pace.md)
+    entry = grasps.get(grasp)
+    plan = vmgrasp.plan(entry.template_for(MATCHED[grasp]))
+    assert plan.diagnostics.settled
+    assert plan.times[-1] < 10.0
+    assert travel_done_at(plan, 0.9) < 5.0
+
+
+def test_joint_damping_sets_the_slow_end_of_the_closure():
+    # the virtual hand's joint damping against the weak pulls on the distal joints is what
+    # made closures creep: five times the adopted damping (back near the earlier 1e-4 N*m*s/rad)
+    # at least doubles the time to 90 % of the travel
+    template = vmgrasp.Cylinder(diameter=0.05)
+    params = grasps.get("medium_wrap").default_params()
+    fast = vmgrasp.plan(template, params=params)
+    slow = vmgrasp.plan(template, params=params.replace(c_joint=5 * params.c_joint))
+    assert travel_done_at(slow, 0.9) > 2 * travel_done_at(fast, 0.9)
