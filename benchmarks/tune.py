@@ -302,7 +302,10 @@ def scores_markdown(
     lines += ["| candidate | held / total | invalid | closure mean / max [s] | recorded | |", "|" + "---|" * 6]
     for c in search.candidates:
         times = [t for (name, _), t in (closures or {}).items() if name == c.name]
+        sizes = len({t.template_size for t in search.trials})
         closure = f"{sum(times) / len(times):.1f} / {max(times):.1f}" if times else ""
+        if times and len(times) < sizes:  # sizes run before closure times were recorded, or with no plan
+            closure += f" ({len(times)} of {sizes} templates)"
         rows = [done[(c.name, t.trial_id)] for t in search.trials if (c.name, t.trial_id) in done]
         held = sum(str(r["success"]) == "1" for r in rows)
         invalid = sum(r["status"] == "invalid" for r in rows)

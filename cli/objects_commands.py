@@ -120,7 +120,7 @@ def _sizes_text(sizes: dict[str, float]) -> str:
 @objects_app.command("run")
 def objects_run(
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder (results.csv, report.md, pictures).")],
-    workers: Annotated[int, typer.Option(help="Rollout threads.")] = 2,
+    workers: Annotated[int, typer.Option(help="Rollout threads; with --backend ray, Ray CPUs or tasks.")] = 2,
     objects_dir: Annotated[
         Path | None, typer.Option("--objects", help="A folder of your objects (sub-folders of pieces, or mesh files).")
     ] = None,

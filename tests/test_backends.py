@@ -101,7 +101,11 @@ def test_an_interrupted_ray_object_run_resumes(threads_objects, tmp_path):
         run_objects(tmp_path, only=OBJECTS, jitter=Jitter(count=1), workers=2, backend="ray", on_progress=stop)
     kept = _rows(tmp_path / "results.csv")
     assert len(kept) == 2 and all(r in threads_objects for r in kept)
-    run_objects(tmp_path, only=OBJECTS, jitter=Jitter(count=1), workers=2, backend="ray")
+    calls = []
+    run_objects(tmp_path, only=OBJECTS, jitter=Jitter(count=1), workers=2, backend="ray",
+                on_progress=lambda *a: calls.append(a))  # fmt: skip
+    assert calls[0] == (1, 3, "1 done before")  # the finished object is not run again
+    assert [c[0] for c in calls] == [1, 2, 3]
     assert _rows(tmp_path / "results.csv") == threads_objects
 
 

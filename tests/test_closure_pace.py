@@ -32,8 +32,8 @@ def test_matched_closures_settle_within_ten_seconds(grasp):
 
 def test_joint_damping_sets_the_slow_end_of_the_closure():
     # the virtual hand's joint damping against the weak pulls on the distal joints is what
-    # made closures creep: five times the adopted damping (back near the earlier 1e-4 N*m*s/rad)
-    # at least doubles the time to 90 % of the travel
+    # made closures creep: five times the adopted damping (2e-4 N*m*s/rad; the earlier default
+    # was 1e-4) at least doubles the time to 90 % of the travel
     template = vmgrasp.Cylinder(diameter=0.05)
     params = grasps.get("medium_wrap").default_params()
     fast = vmgrasp.plan(template, params=params)

@@ -104,6 +104,13 @@ def test_an_object_run_resumes_and_reports(tmp_path):
     assert [r["status"] for r in again.rows] == [r["status"] for r in rows]
 
 
+def test_an_object_named_twice_runs_once(tmp_path):
+    objs = _user_objects(tmp_path / "mine")
+    result = run_objects(tmp_path / "run", objects_dir=objs, only=["ball", "ball"], jitter=Jitter(count=0), workers=1)
+    assert [r["trial_id"] for r in result.rows] == ["ball/0"]
+    assert len(list(csv.DictReader((tmp_path / "run" / "results.csv").open()))) == 1
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [

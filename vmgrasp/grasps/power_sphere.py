@@ -41,7 +41,7 @@ ENTRY = GraspType(
         "c0": "closure pace (benchmarks/tuning/power_sphere_pace.toml, 168 held-out cases): 142/168 held in 9.2 s "
         "mean simulated closure against 132/168 in 20.0 s with the paper's 0.15 N*s/m and the earlier c_joint 1e-4, "
         "settle_speed 0.02; a stiffer pull (k0 0.15-0.2) closed in 6.8-7.0 s but held 136-139/168",
-        "c_joint": "with c0 (same held-out search): the virtual hand's joint damping made the slow end of the closure",
+        "c_joint": "with c0 (same held-out search): lighter joint and contractive damping together",
         "settle_speed": "with c0 (same held-out search)",
         "squeeze": "held-out 6 and 8 cm spheres, smaller and displaced: 16/22 held at 20 mm, 10 at 15 mm, "
         "14 at 25-30 mm",

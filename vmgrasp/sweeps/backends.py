@@ -107,18 +107,25 @@ class RayBackend:
         return [o for part in self._ray.get(futures) for o in part]
 
     def map_unordered(self, fn: Callable[..., Any], calls: Sequence[tuple]) -> Iterator[Any]:
-        """``fn(*args)`` for every ``args`` in ``calls``, one Ray task (one CPU) each; the
-        results as the tasks finish, in any order. Closing the iterator early (an error or
-        an interruption in the driver) cancels the tasks not yet finished."""
+        """``fn(*args)`` for every ``args`` in ``calls``, one Ray task (one CPU) each, at
+        most ``workers`` in flight; the results as the tasks finish, in any order. Closing
+        the iterator early (an error or an interruption in the driver) cancels the tasks
+        not yet finished."""
         task = self._ray.remote(num_cpus=1)(fn)
-        pending = [task.remote(*args) for args in calls]
+        waiting = list(calls)
+        pending: list = []
         try:
-            while pending:
+            while waiting or pending:
+                while waiting and len(pending) < self.workers:
+                    pending.append(task.remote(*waiting.pop(0)))
                 done, pending = self._ray.wait(pending, num_returns=1)
                 yield self._ray.get(done[0])
         finally:
             for ref in pending:
-                self._ray.cancel(ref, force=True)
+                try:
+                    self._ray.cancel(ref, force=True)
+                except Exception:  # noqa: BLE001 - a task that cannot be cancelled has ended; keep the first error
+                    pass
 
     def close(self) -> None:
         """Stop the local instance this backend started (a joined cluster keeps running)."""

@@ -190,7 +190,7 @@ def run_object_trials(
 
 
 def object_rows(
-    obj: EverydayObject,
+    obj: EverydayObject | str,
     subset: str,
     protocol: str,
     jitter: Jitter,
@@ -201,7 +201,10 @@ def object_rows(
     workers: int = 1,
 ) -> list[dict[str, object]]:
     """One object's results rows (nominal trial first): :func:`run_object_trials` with
-    ``workers`` rollout threads. A plain function of picklable values: a Ray task runs it."""
+    ``workers`` rollout threads. A plain function of picklable values: a Ray task runs it
+    (``obj`` a shipped object's name, loaded where the task runs, or the object itself,
+    whose mesh files every node must then see at the same paths)."""
+    obj = load(obj) if isinstance(obj, str) else obj
     grasp, results = run_object_trials(obj, protocol=protocol, jitter=jitter, seed=seed, workers=workers,
                                        rules=rules, settings=settings)  # fmt: skip
     return [_row(obj, subset, t, o, protocol, seed, grasp, outcome) for t, (o, outcome) in enumerate(results)]
@@ -265,7 +268,8 @@ def run_objects(
         subsets = {o.name: "tuning" if o.name in tuning else "reported" for o in objs}
     if only:
         by_name = {o.name: o for o in objs}
-        objs = [by_name[n] if n in by_name else load(n) for n in only]
+        objs = [by_name[n] if n in by_name else load(n) for n in dict.fromkeys(only)]
+        objs = list({o.name: o for o in objs}.values())  # a name given twice runs once
         subsets = {o.name: subsets.get(o.name, "user") for o in objs}
     ray = make_backend(backend, workers, ray_address) if backend == "ray" else None
     folder = Path(out)
@@ -282,8 +286,9 @@ def run_objects(
             calls = [(obj, subsets[obj.name], protocol, jitter, seed, rules, settings) for obj in todo]
             if ray is None:
                 finished = (object_rows(*call, workers=workers) for call in calls)
-            else:
-                finished = ray.map_unordered(object_rows, calls)
+            else:  # a shipped object travels by name: each node loads it from its own install
+                remote = [(c[0].name if c[1] != "user" else c[0], *c[1:]) for c in calls]
+                finished = ray.map_unordered(object_rows, remote)
             try:
                 for object_done in finished:
                     table.append(object_done)

@@ -184,7 +184,8 @@ def run_pipeline(
         objects: shipped object names (or mesh paths) to run (default: PAPER_SET).
         trials: trials per object, 1 to MAX_TRIALS.
         seed: the run's seed; trial ``t`` is seeded ``seed * 1000 + t``.
-        workers: worker processes (1: the trials run in this process).
+        workers: worker processes (1: the trials run in this process); with the ray
+            backend, the Ray CPUs of a local instance or the tasks in flight on a cluster.
         settings: the pipeline's settings (default: PipelineSettings()).
         on_progress: called with (trials done, trials in the run, last trial's id and outcome);
             first, on a resumed run, with the trials found done.
