@@ -99,15 +99,10 @@ def contact_path(coupled: CoupledModel, grasp: ContactGrasp, execution: ContactE
     n = int(round(knots_t[-1] * coupled.params.sample_rate))
     times = np.linspace(0.0, knots_t[-1], n + 1)
     q = np.column_stack([np.interp(times, knots_t, knots_q[:, j]) for j in range(len(JOINT_NAMES))])
-    model = coupled.model
-    qpos = np.tile(coupled.qpos0, (len(times), 1))
-    qvel = np.zeros((len(times), model.nv))
-    ok = coupled.hand_qpos >= 0
-    qpos[:, coupled.hand_qpos[ok]] = q[:, ok]
+    qpos = coupled.qpos_of(q)
+    qvel = np.zeros((len(times), coupled.model.nv))
     speed = np.gradient(q, times, axis=0)
-    joint_of = {int(model.jnt_qposadr[j]): j for j in range(model.njnt)}
-    dofs = [int(model.jnt_dofadr[joint_of[int(a)]]) for a in coupled.hand_qpos[ok]]
-    qvel[:, dofs] = speed[:, ok]
+    qvel[:, coupled.hand_dofs()] = speed[:, coupled.hand_qpos >= 0]
     return Trajectory(times, qpos, qvel, True, 0, 0.0)
 
 

@@ -216,9 +216,7 @@ class _Problem:
         if not geoms:
             return np.zeros(0)
         m, d = self.start_model, self.start_data
-        d.qpos[:] = self.coupled.qpos0
-        ok = self.coupled.hand_qpos >= 0
-        d.qpos[self.coupled.hand_qpos[ok]] = q[ok]
+        d.qpos[:] = self.coupled.qpos_of(q)
         # moving the hand by (rot, t) is moving the template by its inverse
         inv_rot = rot.T
         tmat = np.zeros(9)
@@ -232,9 +230,7 @@ class _Problem:
         return np.array([mujoco.mj_geomDistance(m, d, g, self.template_geom, 0.05, fromto) for g in geoms])
 
     def _sites(self, q: np.ndarray) -> np.ndarray:
-        self.data.qpos[:] = self.coupled.qpos0
-        ok = self.coupled.hand_qpos >= 0
-        self.data.qpos[self.coupled.hand_qpos[ok]] = q[ok]
+        self.data.qpos[:] = self.coupled.qpos_of(q)
         mujoco.mj_kinematics(self.model, self.data)
         return self.data.site_xpos.copy()
 

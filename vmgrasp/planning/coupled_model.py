@@ -66,6 +66,22 @@ class CoupledModel:
         out[:, ok] = qpos[:, self.hand_qpos[ok]]
         return out
 
+    def qpos_of(self, q: np.ndarray) -> np.ndarray:
+        """The model's qpos vectors (rows, like ``q``) with the hand at the 24 joint angles
+        ``q`` [rad] (the locked wrist ignored) and everything else at :attr:`qpos0`; the
+        inverse of :meth:`hand_q`."""
+        q = np.asarray(q)
+        qpos = np.tile(self.qpos0, (*q.shape[:-1], 1))
+        ok = self.hand_qpos >= 0
+        qpos[..., self.hand_qpos[ok]] = q[..., ok]
+        return qpos
+
+    def hand_dofs(self) -> np.ndarray:
+        """The qvel address of each hand joint that has a qpos address (``hand_qpos >= 0``, in order)."""
+        joint_of = {int(self.model.jnt_qposadr[j]): j for j in range(self.model.njnt)}
+        return np.array([self.model.jnt_dofadr[joint_of[int(a)]] for a in self.hand_qpos[self.hand_qpos >= 0]],
+                        dtype=np.int64)  # fmt: skip
+
     def to_plan(self, traj: Trajectory, diagnostics: Diagnostics, planner: str = "vmc", variant: int = 0) -> Plan:
         """The plan of a path of this model's states: its hand joints over time, at this
         model's palm, with this model's template, parameters and pre-grasp."""

@@ -29,7 +29,6 @@ def interpolated(run: PlanningRun, *, backend: str = "native") -> PlanningRun:
     """The straight-closing ablation of a VMC planning run (module docstring)."""
     start = time.perf_counter()
     coupled, traj = run.coupled, run.trajectory
-    model = coupled.model
     hand = coupled.hand_qpos[coupled.hand_qpos >= 0]
     times = traj.times
     s = times / times[-1]
@@ -37,9 +36,7 @@ def interpolated(run: PlanningRun, *, backend: str = "native") -> PlanningRun:
     q0, q1 = traj.qpos[0, hand], traj.qpos[-1, hand]
     qpos[:, hand] = q0 + s[:, None] * (q1 - q0)
     qvel = np.array(traj.qvel, copy=True)
-    joint_of_qpos = {int(model.jnt_qposadr[j]): j for j in range(model.njnt)}
-    dofs = np.array([model.jnt_dofadr[joint_of_qpos[int(a)]] for a in hand])
-    qvel[:, dofs] = (q1 - q0) / times[-1]
+    qvel[:, coupled.hand_dofs()] = (q1 - q0) / times[-1]
     path = dataclasses.replace(traj, qpos=qpos, qvel=qvel)
     diagnostics = compute_diagnostics(coupled, path, backend=backend)
     compute = run.plan.diagnostics.compute_time + time.perf_counter() - start

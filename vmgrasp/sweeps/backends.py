@@ -24,7 +24,9 @@ batch in flight.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 from vmgrasp.errors import ParameterError
@@ -112,12 +114,13 @@ class RayBackend:
         the iterator early (an error or an interruption in the driver) cancels the tasks
         not yet finished."""
         task = self._ray.remote(num_cpus=1)(fn)
-        waiting = list(calls)
+        waiting = iter(calls)
         pending: list = []
         try:
-            while waiting or pending:
-                while waiting and len(pending) < self.workers:
-                    pending.append(task.remote(*waiting.pop(0)))
+            while True:
+                pending += [task.remote(*args) for args in itertools.islice(waiting, self.workers - len(pending))]
+                if not pending:
+                    return
                 done, pending = self._ray.wait(pending, num_returns=1)
                 yield self._ray.get(done[0])
         finally:
@@ -170,3 +173,16 @@ def make_backend(name: str, workers: int, address: str | None = None) -> ThreadB
     """
     check_backend(name, workers, address)
     return ThreadBackend(workers) if name == "threads" else RayBackend(workers, address)
+
+
+@contextmanager
+def started_backend(name: str, workers: int, address: str | None = None) -> Iterator[ThreadBackend | RayBackend]:
+    """:func:`make_backend`, closed on leaving the block (a local Ray instance is stopped
+    whatever happens inside). Callers start it before they create their output folder, so
+    that a Ray cluster that cannot be reached leaves nothing on disk."""
+    backend = make_backend(name, workers, address)
+    try:
+        yield backend
+    finally:
+        backend.close()
+

@@ -252,7 +252,7 @@ def run_objects(
         SweepError: the folder holds a run of another protocol or seed, or is being written.
         TemplateError: a bad objects folder.
     """
-    from vmgrasp.sweeps.backends import check_backend, make_backend
+    from vmgrasp.sweeps.backends import RayBackend, check_backend, started_backend
     from vmgrasp.sweeps.object_report import write_report
 
     start = time.perf_counter()
@@ -268,13 +268,13 @@ def run_objects(
         subsets = {o.name: "tuning" if o.name in tuning else "reported" for o in objs}
     if only:
         by_name = {o.name: o for o in objs}
-        objs = [by_name[n] if n in by_name else load(n) for n in dict.fromkeys(only)]
-        objs = list({o.name: o for o in objs}.values())  # a name given twice runs once
+        picked = [by_name[n] if n in by_name else load(n) for n in only]
+        objs = list({o.name: o for o in picked}.values())  # an object given twice runs once
         subsets = {o.name: subsets.get(o.name, "user") for o in objs}
-    ray = make_backend(backend, workers, ray_address) if backend == "ray" else None
     folder = Path(out)
     trials = jitter.count + 1
-    try:
+    # the backend first (a Ray instance that cannot start leaves no folder behind)
+    with started_backend(backend, workers, ray_address) as evaluator:
         folder.mkdir(parents=True, exist_ok=True)
         with SweepLock(folder):
             table = ResultsTable.open(folder, protocol, seed, COLUMNS)
@@ -283,12 +283,13 @@ def run_objects(
             done = len(objs) - len(todo)
             if done and on_progress is not None:
                 on_progress(done, len(objs), f"{done} done before")
-            calls = [(obj, subsets[obj.name], protocol, jitter, seed, rules, settings) for obj in todo]
-            if ray is None:
-                finished = (object_rows(*call, workers=workers) for call in calls)
-            else:  # a shipped object travels by name: each node loads it from its own install
-                remote = [(c[0].name if c[1] != "user" else c[0], *c[1:]) for c in calls]
-                finished = ray.map_unordered(object_rows, remote)
+            if isinstance(evaluator, RayBackend):  # a shipped object travels by name: each node loads it itself
+                calls = [(o.name if subsets[o.name] != "user" else o, subsets[o.name], protocol, jitter, seed, rules,
+                          settings) for o in todo]  # fmt: skip
+                finished = evaluator.map_unordered(object_rows, calls)
+            else:
+                finished = (object_rows(o, subsets[o.name], protocol, jitter, seed, rules, settings, workers=workers)
+                            for o in todo)  # fmt: skip
             try:
                 for object_done in finished:
                     table.append(object_done)
@@ -303,7 +304,4 @@ def run_objects(
             wall = time.perf_counter() - start
             report, pictures = write_report(folder, rows, objs, protocol=protocol, seed=seed, jitter=jitter,
                                             wall_time=wall)  # fmt: skip
-    finally:
-        if ray is not None:
-            ray.close()
     return ObjectRunOutputs(folder, rows, report, pictures, wall)

@@ -23,7 +23,7 @@ import mujoco
 from vmgrasp import __version__
 from vmgrasp.errors import ParameterError
 from vmgrasp.objects import load
-from vmgrasp.sweeps.backends import RayBackend, check_backend, make_backend
+from vmgrasp.sweeps.backends import RayBackend, check_backend, started_backend
 from vmgrasp.sweeps.object_run import ObjectRunOutputs
 from vmgrasp.sweeps.pipeline import PipelineSettings, PipelineTrial, run_trial
 from vmgrasp.sweeps.table import ResultsTable, SweepError, SweepLock, check_planner
@@ -212,12 +212,10 @@ def run_pipeline(
         raise ParameterError("no objects to run")
     named = {load(s).name: s for s in specs}  # an unknown name is refused before any work
     order = [f"{n}/{t}" for n in named for t in range(trials)]
-    ray = make_backend(backend, workers, ray_address) if backend == "ray" else None
-    try:
+    # the backend first (a Ray instance that cannot start leaves no folder behind)
+    with started_backend(backend, workers, ray_address) as evaluator:
+        ray = evaluator if isinstance(evaluator, RayBackend) else None
         return _run(Path(out), named, order, trials, seed, workers, settings, on_progress, compare, ray, start)
-    finally:
-        if ray is not None:
-            ray.close()
 
 
 def _run(folder: Path, named: dict[str, str], order: list[str], trials: int, seed: int, workers: int,

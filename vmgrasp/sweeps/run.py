@@ -12,7 +12,7 @@ from vmgrasp import __version__, grasps
 from vmgrasp.errors import UnknownNameError
 from vmgrasp.execution import get_protocol
 from vmgrasp.plan_file import PLANNERS
-from vmgrasp.sweeps.backends import check_backend, make_backend
+from vmgrasp.sweeps.backends import check_backend, started_backend
 from vmgrasp.sweeps.plots import pose_chart, size_chart
 from vmgrasp.sweeps.report import write_report
 from vmgrasp.sweeps.runner import TrialRunner, run_sweep
@@ -78,11 +78,8 @@ def sweep(
     if planner not in PLANNERS:
         raise UnknownNameError("planner", str(planner), PLANNERS)
     # the backend first (a Ray instance that cannot start leaves no folder behind)
-    evaluator = make_backend(backend, workers, ray_address)
-    try:
+    with started_backend(backend, workers, ray_address) as evaluator:
         return _run(which, Path(out), names, protocol, workers, quick, seed, on_progress, planner, evaluator)
-    finally:
-        evaluator.close()
 
 
 def _run(which, folder, names, protocol, workers, quick, seed, on_progress, planner, evaluator) -> SweepOutputs:
