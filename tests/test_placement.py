@@ -16,6 +16,7 @@ from vmgrasp.execution import RealObject, TableEdge, evaluate
 from vmgrasp.execution.objects import object_from_template
 from vmgrasp.execution.world import TABLE_HALF, build_world
 from vmgrasp.poses import Pose
+from vmgrasp.sweeps.placement import PlacementRules
 
 
 def _export(mesh: trimesh.Trimesh, path) -> str:
@@ -137,3 +138,66 @@ def test_a_flat_object_is_pinched_at_its_thick_end_and_sized_there(tmp_path):
     assert near_end[0] == pytest.approx(0.08, abs=0.003)  # the body's end, not the tongue's
     assert template.thickness == pytest.approx(0.02, abs=0.001)
     assert template.pose.position[2] == pytest.approx(0.01, abs=0.001)
+
+
+def _hammer(folder) -> tuple[str, np.ndarray]:
+    """A 3 cm handle 20 cm long along x, resting on the table, with a 4 x 8 x 3 cm head at
+    its +x end: (the folder of pieces, its centre of mass [m] at uniform density)."""
+    folder.mkdir()
+    handle = trimesh.creation.cylinder(radius=0.015, height=0.2, sections=32)
+    handle.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, (0, 1, 0)))
+    handle.apply_translation((0.0, 0.0, 0.015))
+    handle.export(folder / "collision_000.obj")
+    head = trimesh.creation.box(extents=(0.04, 0.08, 0.03))
+    head.apply_translation((0.12, 0.0, 0.015))
+    head.export(folder / "collision_001.obj")
+    volumes = np.array([handle.volume, head.volume])
+    com = (volumes @ np.array([handle.center_mass, head.center_mass])) / volumes.sum()
+    return str(folder), com
+
+
+def test_a_lying_handle_is_taken_at_a_tables_edge_with_its_mass_on_the_table(tmp_path):
+    # on the table, the fingers cannot curl under a 3 cm handle; at the edge they can
+    folder, com = _hammer(tmp_path / "hammer")
+    # hand-computed: the 32-sided handle 140.5 cm^3 at x = 0, the head 96 cm^3 at 12 cm: 96 * 12 / 236.5 cm
+    assert com[0] == pytest.approx(0.0487, abs=2e-4)
+    result = vmgrasp.grasp_object(folder)
+    placement = result.placement
+    assert result.template.kind == "cylinder" and placement.approach.startswith("table edge, above")
+    edge = placement.support
+    assert edge.outward == pytest.approx((-1.0, 0.0), abs=0.02)  # the handle's free end overhangs
+    # the centre of mass 1 cm behind the edge, the grasp 4.5 cm beyond it
+    assert (com[0] - edge.point[0]) * -edge.outward[0] == pytest.approx(0.01, abs=1e-3)
+    assert (edge.point[0] - placement.template.pose.position[0]) == pytest.approx(0.045, abs=1e-3)
+    assert result.success, result.outcome.reason
+    on_table = vmgrasp.grasp_object(folder, rules=PlacementRules(lying_edge=False))
+    assert on_table.placement.support is None and not on_table.success
+
+
+def test_an_object_rests_on_its_hulls_downward_faces():
+    from vmgrasp.sweeps.placement import footprint
+
+    box = trimesh.creation.box(extents=(0.2, 0.03, 0.03))
+    box.apply_translation((0.0, 0.0, 0.015))
+    corners = footprint(np.asarray(box.vertices), 5.0)
+    assert sorted(map(tuple, np.round(corners, 4))) == [(-0.1, -0.015, 0.0), (-0.1, 0.015, 0.0),
+                                                         (0.1, -0.015, 0.0), (0.1, 0.015, 0.0)]  # fmt: skip
+    ball = trimesh.creation.icosphere(subdivisions=2, radius=0.03)
+    assert footprint(np.asarray(ball.vertices), 1.0)[:, 2] == pytest.approx([-0.03])  # no face down: the lowest point
+
+
+@pytest.mark.parametrize(
+    ("footprint", "com", "stays"),
+    [
+        ((-0.10, 0.02), -0.01, True),  # across the edge: the edge itself holds it, the centre of mass 1 cm behind
+        ((-0.10, 0.02), -0.005, False),  # only 5 mm behind the edge
+        ((0.02, 0.07), -0.01, False),  # resting only on what overhangs
+        ((-0.06, -0.03), -0.01, False),  # resting behind the centre of mass: it tips over the footprint's end
+        ((-0.06, -0.005), -0.015, True),
+    ],
+)
+def test_a_lying_object_at_the_edge_must_keep_its_mass_over_what_it_rests_on(footprint, com, stays):
+    from vmgrasp.sweeps.placement import _rests_on_table
+
+    points = np.linspace(*footprint, 11)
+    assert _rests_on_table(points, com, 0.01) is stays

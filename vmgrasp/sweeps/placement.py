@@ -17,8 +17,14 @@ object (no per-object table):
      up, first across the section's thin direction (the palm on a flattened bottle's
      wide face), then at the other headings; then the same with the grasp raised along
      the axis in ``axial_shifts``, so the little finger clears the table;
-   * lying cylinder: from above, then tilted about the axis in steps, with the thumb
-     towards either end;
+   * lying cylinder: first at a table's edge, one end overhanging it (a person slides a
+     hammer or a pen to the edge, and the fingers curl under the handle where the table is
+     not): the edge across the axis, the object's centre of mass ``com_margin`` behind it
+     and inside what the object rests on there (no end whose footprint would leave it
+     tipping over the edge),
+     the grasp ``lying_overhangs`` beyond it along the held part, from above, tilted about
+     the axis in steps, thumb towards either end and either end overhanging; then on the
+     table, from above, tilted in the same steps;
    * flat box lying flat: the object at a table's edge, the grasped end overhanging it
      by ``overhang`` (the index curls under it, as on the sweeps' platform): each of the
      four ends in turn, the thickest first where the pinch closes (the box sized from the
@@ -28,9 +34,10 @@ object (no per-object table):
    When no approach clears, the one with the most clearance is kept, and the judge says
    why it is invalid.
 
-The real setup this describes: the object on a table, a flat object pushed to the
-table's edge first (a person slides a phone to the edge to pick it up), the arm free to
-come from any side.
+The real setup this describes: the object on a table, a flat or lying object pushed to
+the table's edge first (a person slides a phone to the edge to pick it up), the arm free
+to come from any side. The centre of mass is the object's collision hulls' (of what the
+camera saw, in the pipeline), uniform density.
 """
 
 from __future__ import annotations
@@ -68,6 +75,14 @@ class PlacementRules:
         sphere_tilts: [deg] tilts of a sphere's from-above approach about the fingers' axis, in order.
         sphere_headings: headings of the fingers around a sphere, evenly spaced.
         cylinder_tilts: [deg] tilts of a lying cylinder's from-above approach about its axis, in order.
+        lying_edge: grasp a lying cylinder at a table's edge (before trying it on the table).
+        lying_edge_first: the table's edge before the table (False: after it).
+        lying_overhangs: [m] how far beyond the edge a lying cylinder's grasp centre lies,
+            in order (the fingers' half span and a margin; the grasp stays on the held part).
+        com_margin: [m] how far behind the edge the object's centre of mass stays, and how far
+            inside what it rests on (its footprint on the table).
+        footprint_angle: [deg] the faces of the object's convex hull within this of facing
+            straight down are what it rests on (a mesh as shipped rests to within a few degrees).
         cylinder_headings: headings of the side approach around an upright cylinder, evenly spaced.
         axial_shifts: [m] raises of an upright cylinder's grasp along its axis, in order
             (at most half the template's height).
@@ -89,6 +104,11 @@ class PlacementRules:
     sphere_tilts: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0)
     sphere_headings: int = 4
     cylinder_tilts: tuple[float, ...] = (0.0, -20.0, 20.0, -40.0, 40.0, -60.0, 60.0)
+    lying_edge: bool = True
+    lying_edge_first: bool = True
+    lying_overhangs: tuple[float, ...] = (0.045, 0.055, 0.065)
+    com_margin: float = 0.01
+    footprint_angle: float = 5.0
     cylinder_headings: int = 8
     axial_shifts: tuple[float, ...] = (0.0, 0.01, 0.02, 0.03)
     overhang: float = 0.045
@@ -236,12 +256,91 @@ def _thin_direction(band: np.ndarray, axis: np.ndarray) -> np.ndarray:
     return minor[0] * u + minor[1] * v
 
 
+def _lying_above(template: Cylinder, rules: PlacementRules) -> Iterator[tuple[str, Template, TableEdge | None]]:
+    """A lying cylinder from above, tilted about its axis, thumb towards either end."""
+    axis = template.pose.rotation[:, 2]
+    for tilt in rules.cylinder_tilts:
+        for sign in (1.0, -1.0):
+            end = sign * axis
+            down = -UP - (-UP @ end) * end
+            down /= np.linalg.norm(down)
+            t = np.radians(tilt)
+            x = np.cos(t) * down + np.sin(t) * np.cross(end, down)
+            yield f"above, tilt {tilt:g} deg", _turned(template, _frame(x, end)), None
+
+
+def footprint(points: np.ndarray, angle: float) -> np.ndarray:
+    """What an object resting on a table rests on: the vertices [m] of the faces of the
+    convex hull of ``points`` [m] that face down to within ``angle`` [deg] (its support
+    polygon's corners; the lowest point alone when no face does, or too few points)."""
+    import trimesh
+
+    lowest = points[[int(np.argmin(points[:, 2]))]]
+    try:
+        hull = trimesh.convex.convex_hull(points)
+    except Exception:  # noqa: BLE001 - qhull refuses flat or tiny point sets
+        return lowest
+    down = hull.face_normals[:, 2] <= -np.cos(np.radians(angle))
+    return hull.vertices[np.unique(hull.faces[down])] if down.any() else lowest
+
+
+def _rests_on_table(footprint: np.ndarray, com: float, margin: float) -> bool:
+    """Whether an object whose footprint (the points it rests on, [m] along the outward
+    direction from the edge) and centre of mass ``com`` [m, same axis] stays on the table:
+    the centre of mass within the footprint's part on the table (reaching the edge when the
+    footprint crosses it), ``margin`` [m] inside it."""
+    table = footprint[footprint <= 0.0]
+    if table.size == 0:
+        return False
+    near = 0.0 if (footprint > 0.0).any() else float(table.max())
+    return float(table.min()) + margin <= com <= near - margin + 1e-9
+
+
+def _lying_edges(
+    template: Cylinder,
+    above: list[tuple[str, Template, TableEdge | None]],
+    rules: PlacementRules,
+    com: np.ndarray,
+    points: np.ndarray,
+) -> Iterator[tuple[str, Template, TableEdge]]:
+    """Each from-above approach of ``above`` with either end of the lying cylinder over a
+    table's edge: the edge across the axis ``com_margin`` beyond the centre of mass
+    ``com`` [m], the grasp moved along the held part to each of ``lying_overhangs`` beyond
+    the edge (skipped where that leaves the held part). An end is skipped when the object
+    would not rest on the table: the centre of mass must lie over the footprint's part on
+    the table (:func:`footprint` of the object's vertices ``points`` [m]) by ``com_margin``
+    (an object resting on its middle, say, cannot have that middle over the edge)."""
+    centre = np.asarray(template.pose.position)
+    axis = template.pose.rotation[:, 2]
+    flat = np.linalg.norm(axis[:2])
+    low = footprint(points, rules.footprint_angle)[:, :2] - centre[:2]
+    for label, turned, _ in above:
+        for sign in (1.0, -1.0):
+            out = sign * axis[:2] / flat  # from the table out over the edge, horizontal
+            edge = float((com[:2] - centre[:2]) @ out) + rules.com_margin
+            if not _rests_on_table(low @ out - edge, -rules.com_margin, rules.com_margin):
+                continue
+            for overhang in rules.lying_overhangs:
+                along = edge + overhang  # the grasp centre's horizontal distance from the held part's centre
+                if abs(along) / flat > template.height / 2:
+                    continue
+                position = centre + (along / flat) * sign * axis
+                point = centre[:2] + edge * out
+                yield (f"table edge, {label}", _turned(turned, turned.pose.rotation, position),
+                       TableEdge((float(point[0]), float(point[1])), (float(out[0]), float(out[1]))))  # fmt: skip
+
+
 def approaches(
-    template: Template, points: np.ndarray, rules: PlacementRules, surface: np.ndarray | None = None
+    template: Template,
+    points: np.ndarray,
+    rules: PlacementRules,
+    surface: np.ndarray | None = None,
+    com: np.ndarray | None = None,
 ) -> Iterator[tuple[str, Template, TableEdge | None]]:
     """The approaches to try for ``template`` (in the world), in the rule's order: (label,
     turned template, support). ``points`` are the object's vertices in the world [m],
-    ``surface`` points sampled on its collision hulls (for the pinch's band; None: not used)."""
+    ``surface`` points sampled on its collision hulls (for the pinch's band; None: not used),
+    ``com`` its centre of mass [m] (for a lying cylinder at a table's edge; None: not used)."""
     cos_up = np.cos(np.radians(rules.upright_angle))
     rot = template.pose.rotation
     centre = np.asarray(template.pose.position)
@@ -271,14 +370,10 @@ def approaches(
                     yield (f"side, raised {shift * 100:g} cm" if shift else "side",
                            _turned(template, _frame(heading, axis), centre + shift * axis, **sizes), None)  # fmt: skip
         else:
-            for tilt in rules.cylinder_tilts:
-                for sign in (1.0, -1.0):
-                    end = sign * axis
-                    down = -UP - (-UP @ end) * end
-                    down /= np.linalg.norm(down)
-                    t = np.radians(tilt)
-                    x = np.cos(t) * down + np.sin(t) * np.cross(end, down)
-                    yield f"above, tilt {tilt:g} deg", _turned(template, _frame(x, end)), None
+            above = list(_lying_above(template, rules))
+            use_edge = rules.lying_edge and com is not None
+            edges = list(_lying_edges(template, above, rules, com, points)) if use_edge else []
+            yield from (edges + above) if rules.lying_edge_first else (above + edges)
     elif isinstance(template, FlatBox):
         normal = rot[:, 2]
         if abs(normal @ UP) >= cos_up:
@@ -346,6 +441,20 @@ def object_points(real: RealObject) -> np.ndarray:
     return np.asarray(real.pose.position, dtype=float)[None]
 
 
+def object_com(real: RealObject) -> np.ndarray:
+    """The object's centre of mass [m] in the world at uniform density: its pieces' convex
+    hulls, as MuJoCo collides them (a primitive's centre for a template object)."""
+    if not isinstance(real.shape, MeshShape):
+        return np.asarray(real.pose.position, dtype=float)
+    import trimesh
+
+    hulls = [trimesh.Trimesh(v, f).convex_hull for v, f in real.shape.vertices_faces()]
+    volumes = np.array([h.volume for h in hulls])
+    centres = np.array([h.center_mass for h in hulls])
+    local = centres.mean(axis=0) if volumes.sum() <= 0 else (volumes @ centres) / volumes.sum()
+    return real.pose.apply(local[None])[0]
+
+
 SURFACE_SAMPLES = 20000
 """Points sampled on an object's collision hulls for the pinch's band (seeded)."""
 
@@ -387,12 +496,13 @@ def place(
     settings = settings or PlanSettings()
     points = object_points(real)
     surface = object_surface(real) if rules.pinch_band > 0 else None
+    com = object_com(real) if rules.lying_edge else None
     best: Placement | None = None
     tried = 0
     for candidate in graspable_candidates(fit, kind):
         template = candidate.template()
         template = template.with_pose(real.pose.compose(template.pose))
-        for label, turned, support in approaches(template, points, rules, surface):
+        for label, turned, support in approaches(template, points, rules, surface, com):
             tried += 1
             result = _margin(turned, dataclasses.replace(real, support=support), rules, settings)
             if result is None:
