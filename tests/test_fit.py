@@ -194,6 +194,20 @@ def test_hammer_cylinder_takes_the_handle_not_the_head():
     assert cyl.residual > 0.003  # the head counts in the reported residual
 
 
+def test_knife_cylinder_takes_the_handle_the_hand_can_hold_not_the_longer_blade():
+    # a 12 cm blade 8 mm round (thinner than the wrap's 1.5 cm) and a 2.2 cm handle 8 cm long
+    blade = trimesh.creation.cylinder(radius=0.004, height=0.12, sections=48)  # z from -0.06 to 0.06
+    handle = trimesh.creation.cylinder(radius=0.011, height=0.08, sections=48)
+    handle.apply_translation([0.0, 0.0, 0.10])  # z from 0.06 to 0.14
+    knife, t = _moved(trimesh.util.concatenate([blade, handle]), "rotated")
+    cyl = fit_template(knife).candidate("cylinder")
+    assert cyl.graspable
+    assert close(cyl.sizes["diameter"], 0.022)
+    assert cyl.sizes["height"] == pytest.approx(0.08, abs=0.01)
+    centre = np.linalg.inv(t) @ np.array([*cyl.pose.position, 1.0])
+    assert centre[2] == pytest.approx(0.10, abs=0.006)  # on the handle
+
+
 def test_forced_kind_becomes_best():
     mesh = trimesh.creation.cylinder(radius=0.02, height=0.10, sections=48)
     fit = fit_template(mesh, kind="box")
