@@ -183,7 +183,8 @@ def test_an_object_rests_on_its_hulls_downward_faces():
     assert sorted(map(tuple, np.round(corners, 4))) == [(-0.1, -0.015, 0.0), (-0.1, 0.015, 0.0),
                                                          (0.1, -0.015, 0.0), (0.1, 0.015, 0.0)]  # fmt: skip
     ball = trimesh.creation.icosphere(subdivisions=2, radius=0.03)
-    assert footprint(np.asarray(ball.vertices), 1.0)[:, 2] == pytest.approx([-0.03])  # no face down: the lowest point
+    low = footprint(np.asarray(ball.vertices), 1.0)  # no face down to within 1 deg: the points near the lowest
+    assert low[:, 2].min() == pytest.approx(-0.03) and np.all(low[:, 2] <= -0.03 + 0.002)
 
 
 @pytest.mark.parametrize(
@@ -201,3 +202,21 @@ def test_a_lying_object_at_the_edge_must_keep_its_mass_over_what_it_rests_on(foo
 
     points = np.linspace(*footprint, 11)
     assert _rests_on_table(points, com, 0.01) is stays
+
+
+def test_a_plain_lying_pen_resting_on_a_facet_edge_is_taken_at_the_tables_edge(tmp_path):
+    # a 32-sided 2 cm rod 16 cm long resting on the edge between two facets: no hull face
+    # faces straight down, so its footprint is its bottom line, and the edge rule applies
+    rod = trimesh.creation.cylinder(radius=0.01, height=0.16, sections=32)
+    rod.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, (0, 1, 0)))
+    rod.apply_translation((0.0, 0.0, -rod.bounds[0, 2]))
+    from vmgrasp.sweeps.placement import footprint
+
+    low = footprint(np.asarray(rod.vertices), 5.0)
+    assert np.ptp(low[:, 0]) == pytest.approx(0.16, abs=1e-6) and np.all(low[:, 2] < 0.002)
+    obj = vmgrasp.objects.load(_export(rod, tmp_path / "pen.stl"))
+    placement = vmgrasp.place(vmgrasp.fit_template(obj.mesh()), obj.real_object())
+    assert placement.approach.startswith("table edge, above") and placement.support is not None
+    # the centre of mass (the rod's middle) 1 cm behind the edge
+    edge, out = np.asarray(placement.support.point), np.asarray(placement.support.outward)
+    assert (np.zeros(2) - edge) @ out == pytest.approx(-0.01, abs=1e-3)

@@ -152,7 +152,8 @@ class Placement:
     Attributes:
         candidate: the fit candidate planned for.
         template: the template in the world, turned to the approach.
-        support: the table's edge for an overhanging flat object, else None (a table).
+        support: the table's edge for an overhanging flat object or lying cylinder, else
+            None (a table).
         approach: a short label ("above, tilt 15 deg", "side", "table edge", ...).
         margin: [m] the open hand's least gap to the table or the object beyond the rule's
             clearances (negative: closer than they allow, or overlapping).
@@ -269,19 +270,25 @@ def _lying_above(template: Cylinder, rules: PlacementRules) -> Iterator[tuple[st
             yield f"above, tilt {tilt:g} deg", _turned(template, _frame(x, end)), None
 
 
+FOOTPRINT_HEIGHT = 0.002
+"""[m] when no face of the hull faces down (a faceted cylinder resting on an edge of its
+facets), the points within this of the lowest are what the object rests on."""
+
+
 def footprint(points: np.ndarray, angle: float) -> np.ndarray:
     """What an object resting on a table rests on: the vertices [m] of the faces of the
     convex hull of ``points`` [m] that face down to within ``angle`` [deg] (its support
-    polygon's corners; the lowest point alone when no face does, or too few points)."""
+    polygon's corners); when no face does, or qhull refuses the points, the points within
+    ``FOOTPRINT_HEIGHT`` of the lowest (a lying cylinder's bottom line)."""
     import trimesh
 
-    lowest = points[[int(np.argmin(points[:, 2]))]]
+    low = points[points[:, 2] <= points[:, 2].min() + FOOTPRINT_HEIGHT]
     try:
         hull = trimesh.convex.convex_hull(points)
     except Exception:  # noqa: BLE001 - qhull refuses flat or tiny point sets
-        return lowest
+        return low
     down = hull.face_normals[:, 2] <= -np.cos(np.radians(angle))
-    return hull.vertices[np.unique(hull.faces[down])] if down.any() else lowest
+    return hull.vertices[np.unique(hull.faces[down])] if down.any() else low
 
 
 def _rests_on_table(footprint: np.ndarray, com: float, margin: float) -> bool:
@@ -313,6 +320,8 @@ def _lying_edges(
     centre = np.asarray(template.pose.position)
     axis = template.pose.rotation[:, 2]
     flat = np.linalg.norm(axis[:2])
+    if flat < 1e-6:  # an upright axis has no end to overhang
+        return
     low = footprint(points, rules.footprint_angle)[:, :2] - centre[:2]
     for label, turned, _ in above:
         for sign in (1.0, -1.0):
