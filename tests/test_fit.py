@@ -208,6 +208,17 @@ def test_knife_cylinder_takes_the_handle_the_hand_can_hold_not_the_longer_blade(
     assert centre[2] == pytest.approx(0.10, abs=0.006)  # on the handle
 
 
+def test_a_tapered_handle_straddling_the_wraps_least_diameter_is_held_along_its_length():
+    # 1.3 to 1.8 cm over 14 cm (a fork's handle): its slices lie either side of the wrap's
+    # 1.5 cm, their median above it, so the held part is the whole handle, not its thick end
+    rod = trimesh.creation.cylinder(radius=1.0, height=0.14, sections=48).subdivide().subdivide()
+    v = np.asarray(rod.vertices)
+    r = (0.0155 + (v[:, 2] / 0.14) * 0.005) / 2  # radius 6.5 mm at z = -0.07, 9 mm at +0.07
+    rod = trimesh.Trimesh(np.column_stack([v[:, 0] * r, v[:, 1] * r, v[:, 2]]), rod.faces)
+    cyl = fit_template(rod).candidate("cylinder")
+    assert cyl.graspable and cyl.sizes["height"] == pytest.approx(0.14, abs=0.005)
+
+
 def test_forced_kind_becomes_best():
     mesh = trimesh.creation.cylinder(radius=0.02, height=0.10, sections=48)
     fit = fit_template(mesh, kind="box")

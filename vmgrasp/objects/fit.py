@@ -25,8 +25,9 @@ One fit per kind, each from the part of the object the hand would hold:
   to inner faces of a convex decomposition). The held part is the longest run of
   consecutive slices whose diameters, and cross-section aspects, stay within a factor
   ``RUN_SPREAD`` of each other (a bottle's body, not its neck; a hammer's round handle,
-  not its flat head), among the slices at least as thick as the wrap's smallest cylinder
-  (a knife's handle, not its longer blade; all slices if none is); the template's
+  not its flat head); when that run is thinner than the wrap's smallest cylinder, the
+  longest run among the slices at least that thick (a knife's handle, not its longer
+  blade); the template's
   diameter is the median of that run's slice diameters, its height the run's length (an
   end that is the object's own end face is placed by the median of the samples just
   inside it, ``FACE_BAND``), and it is centred on the run. The
@@ -555,10 +556,14 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
         sizes = {"diameter": float(np.median(ctx.extents[others])), "height": length}
         res = _cylinder_distance(z, np.hypot(x, y), sizes["diameter"] / 2, length / 2)
         return make_candidate("cylinder", sizes, ctx.centre, rot, 0.0, float(res.mean()), 0.0, "no measurable section")
-    # the held part is one the hand can hold: slices thinner than the wrap closes on (a
-    # knife's blade) are not its candidates, unless no slice is thick enough
-    holdable = valid & (diam >= TEMPLATE_KINDS["cylinder"].limits["diameter"][0])
-    start, stop = _longest_band(np.stack([diam, prof["aspect"]]), holdable if holdable.any() else valid, RUN_SPREAD)
+    # the held part is one the hand can hold: when the longest run is thinner than the wrap
+    # closes on (a knife's blade), the longest run of slices at least that thick (its handle)
+    values = np.stack([diam, prof["aspect"]])
+    start, stop = _longest_band(values, valid, RUN_SPREAD)
+    least = TEMPLATE_KINDS["cylinder"].limits["diameter"][0]
+    holdable = valid & (diam >= least)
+    if stop > start and np.median(diam[start:stop]) < least and holdable.any():
+        start, stop = _longest_band(values, holdable, RUN_SPREAD)
     t = prof["thickness"]
     d = float(np.median(diam[start:stop]))
     # the run's ends: slice boundaries, or the object's own end faces (robust to noise)
