@@ -15,6 +15,7 @@ import json
 import time
 import zlib
 from collections.abc import Callable, Sequence
+from contextlib import closing
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -290,14 +291,12 @@ def run_objects(
             else:
                 finished = (object_rows(o, subsets[o.name], protocol, jitter, seed, rules, settings, workers=workers)
                             for o in todo)  # fmt: skip
-            try:
+            with closing(finished):
                 for object_done in finished:
                     table.append(object_done)
                     done += 1
                     if on_progress is not None:
                         on_progress(done, len(objs), str(object_done[0]["object"]))
-            finally:
-                finished.close()
             order = [f"{o.name}/{t}" for o in objs for t in range(trials)]
             table.rewrite_sorted(order)
             rows = [table.rows[i] for i in order if i in table.rows]

@@ -15,6 +15,7 @@ import json
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -246,12 +247,9 @@ def _run(folder: Path, named: dict[str, str], order: list[str], trials: int, see
                 on_progress(done, len(order), f"{row['trial_id']} {row['status']}")
 
         if ray is not None:
-            rows = ray.map_unordered(run_one, [(name, t, seed, settings) for name, t in todo])
-            try:
-                for row in rows:
+            with closing(ray.map_unordered(run_one, [(name, t, seed, settings) for name, t in todo])) as results:
+                for row in results:
                     finished(row)
-            finally:
-                rows.close()
         elif workers == 1 or len(todo) <= 1:
             for name, t in todo:
                 finished(run_one(name, t, seed, settings))

@@ -43,6 +43,7 @@ camera saw, in the pipeline), uniform density.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -291,15 +292,15 @@ def footprint(points: np.ndarray, angle: float) -> np.ndarray:
     return hull.vertices[np.unique(hull.faces[down])] if down.any() else low
 
 
-def _rests_on_table(footprint: np.ndarray, com: float, margin: float) -> bool:
-    """Whether an object whose footprint (the points it rests on, [m] along the outward
-    direction from the edge) and centre of mass ``com`` [m, same axis] stays on the table:
-    the centre of mass within the footprint's part on the table (reaching the edge when the
-    footprint crosses it), ``margin`` [m] inside it."""
-    table = footprint[footprint <= 0.0]
+def _rests_on_table(rest: np.ndarray, com: float, margin: float) -> bool:
+    """Whether an object whose footprint ``rest`` (the points it rests on, [m] along the
+    outward direction from the edge) and centre of mass ``com`` [m, same axis] stays on the
+    table: the centre of mass within the footprint's part on the table (reaching the edge
+    when the footprint crosses it), ``margin`` [m] inside it."""
+    table = rest[rest <= 0.0]
     if table.size == 0:
         return False
-    near = 0.0 if (footprint > 0.0).any() else float(table.max())
+    near = 0.0 if (rest > 0.0).any() else float(table.max())
     return float(table.min()) + margin <= com <= near - margin + 1e-9
 
 
@@ -450,14 +451,22 @@ def object_points(real: RealObject) -> np.ndarray:
     return np.asarray(real.pose.position, dtype=float)[None]
 
 
+@functools.lru_cache(maxsize=64)
+def _piece_hulls(shape: MeshShape) -> tuple:
+    """The convex hulls of a mesh object's pieces in its mesh frame, as MuJoCo collides
+    them (shared by the centre of mass and the surface samples; callers pass the shape at
+    the identity pose, so that the cache does not depend on where it lies)."""
+    import trimesh
+
+    return tuple(trimesh.Trimesh(v, f).convex_hull for v, f in shape.vertices_faces())
+
+
 def object_com(real: RealObject) -> np.ndarray:
     """The object's centre of mass [m] in the world at uniform density: its pieces' convex
     hulls, as MuJoCo collides them (a primitive's centre for a template object)."""
     if not isinstance(real.shape, MeshShape):
         return np.asarray(real.pose.position, dtype=float)
-    import trimesh
-
-    hulls = [trimesh.Trimesh(v, f).convex_hull for v, f in real.shape.vertices_faces()]
+    hulls = _piece_hulls(real.shape.with_pose(Pose()))
     volumes = np.array([h.volume for h in hulls])
     centres = np.array([h.center_mass for h in hulls])
     local = centres.mean(axis=0) if volumes.sum() <= 0 else (volumes @ centres) / volumes.sum()
@@ -475,7 +484,7 @@ def object_surface(real: RealObject) -> np.ndarray:
         return np.asarray(real.pose.position, dtype=float)[None]
     import trimesh
 
-    hull = trimesh.util.concatenate([trimesh.Trimesh(v, f).convex_hull for v, f in real.shape.vertices_faces()])
+    hull = trimesh.util.concatenate(list(_piece_hulls(real.shape.with_pose(Pose()))))
     samples, _ = trimesh.sample.sample_surface(hull, SURFACE_SAMPLES, seed=0)
     return real.pose.apply(np.asarray(samples))
 
