@@ -2,7 +2,7 @@
 
 The tuning objects are the everyday objects' tuning subset (vmgrasp.sweeps.object_run.tuning_subset)
 less the paper set the pipeline reports on (vmgrasp.sweeps.pipeline_run.PAPER_SET); the trial
-seeds (100, 101, 102) are not the batch's. Each candidate is a change of PipelineSettings.
+seeds (100 to 104) are not the batch's. Each candidate is a change of PipelineSettings.
 
     python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...]
 
@@ -21,7 +21,7 @@ from vmgrasp.sweeps.object_run import tuning_subset
 from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
 from vmgrasp.sweeps.pipeline_run import PAPER_SET
 
-SEEDS = (100, 101, 102)
+SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
 
 
@@ -33,11 +33,16 @@ def _fit(**changes):
 CANDIDATES = {
     # a cylinder's section: the circle through the seen wall, or the hull's section where the circle is wider
     # (run before the sphere rule existed: 12 / 54 against 16 / 54; hull_caps_circle adopted)
-    "circle always": _fit(hull_caps_circle=False, sphere_rms=0.0),
-    "hull caps the circle": _fit(hull_caps_circle=True, sphere_rms=0.0),
+    "circle always": _fit(hull_caps_circle=False, sphere_rms=0.0, along_rays=False),
+    "hull caps the circle": _fit(hull_caps_circle=True, sphere_rms=0.0, along_rays=False),
     # then: a graspable sphere fitting the seen points within sphere_rms goes first
-    "hull caps, sphere within 2 mm first (adopted)": _fit(hull_caps_circle=True, sphere_rms=0.002),
-    "hull caps, sphere within 3 mm first": _fit(hull_caps_circle=True, sphere_rms=0.003),
+    "hull caps, sphere within 2 mm first": _fit(hull_caps_circle=True, sphere_rms=0.002, along_rays=False),
+    "hull caps, sphere within 3 mm first": _fit(hull_caps_circle=True, sphere_rms=0.003, along_rays=False),
+    # then: circles and spheres refitted along the camera's rays (the depth noise's direction)
+    # (90 trials: 21, 24 and 21 against 23; 3 mm adopted; the fit errors in docs/pipeline.md)
+    "along the rays, within 4 mm": _fit(along_rays=True, ray_shell=0.004),
+    "along the rays, within 3 mm (adopted)": _fit(along_rays=True, ray_shell=0.003),
+    "along the rays, within 6 mm": _fit(along_rays=True, ray_shell=0.006),
 }
 
 

@@ -143,11 +143,11 @@ def objects_run(
     from vmgrasp.cli.options import check_out_folder
     from vmgrasp.cli.progress import ResumableProgress
     from vmgrasp.errors import ParameterError
-    from vmgrasp.sweeps.backends import check_backend
+    from vmgrasp.sweeps.backends import TRIAL_BACKENDS, check_backend
     from vmgrasp.sweeps.object_run import Jitter, run_objects
 
     check_out_folder(out)
-    check_backend(backend, workers, ray_address)
+    check_backend(backend, workers, ray_address, TRIAL_BACKENDS)
     check_protocol(protocol)
     if not 0 <= jitters <= 50:
         raise ParameterError(f"--jitters must be 0 to 50, got {jitters}")

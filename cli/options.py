@@ -121,8 +121,9 @@ def spawn_viewer(path: Path) -> None:
 
 BackendOpt = Annotated[
     str,
-    typer.Option("--backend", help="Where trials are evaluated: threads (rollout threads here) or ray (Ray tasks; "
-                 "a local instance, or a cluster with --ray-address)."),  # fmt: skip
+    typer.Option("--backend", help="Where trials are evaluated: threads (rollout threads here), ray (Ray tasks; "
+                 "a local instance, or a cluster with --ray-address) or, for sweeps, warp (MuJoCo Warp worlds, "
+                 "on a GPU: pip install '.[gpu]'; --workers scales the batch)."),  # fmt: skip
 ]
 RayAddressOpt = Annotated[
     str | None,

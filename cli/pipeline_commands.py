@@ -147,7 +147,7 @@ def pipeline_run(
     from vmgrasp.cli.options import check_out_folder, fail
     from vmgrasp.cli.progress import ResumableProgress
     from vmgrasp.errors import VmgraspError
-    from vmgrasp.sweeps.backends import check_backend
+    from vmgrasp.sweeps.backends import TRIAL_BACKENDS, check_backend
     from vmgrasp.sweeps.pipeline_run import MAX_TRIALS, PAPER_SET, PAPER_SUCCESSES, PAPER_TRIALS, run_pipeline
 
     if all_ and only:
@@ -156,7 +156,7 @@ def pipeline_run(
         fail(f"--trials must be 1 to {MAX_TRIALS}, got {trials}")
     names = list(objects.names()) if all_ else list(only) if only else list(PAPER_SET)
     try:
-        check_backend(backend, workers, ray_address)
+        check_backend(backend, workers, ray_address, TRIAL_BACKENDS)
         for name in names:
             objects.load(name)
     except VmgraspError as exc:

@@ -103,11 +103,11 @@ def compare_command(
     resumable) and compare: per combination the succeeding intervals (comparison.csv, .md,
     .png), or per object which planner holds it (comparison_objects.csv, .md)."""
     from vmgrasp.cli.progress import ResumableProgress
-    from vmgrasp.sweeps.backends import check_backend
+    from vmgrasp.sweeps.backends import BACKENDS, TRIAL_BACKENDS, check_backend
     from vmgrasp.sweeps.compare import compare
 
     check_out_folder(out)
-    check_backend(backend, workers, ray_address)
+    check_backend(backend, workers, ray_address, TRIAL_BACKENDS if which == "objects" else BACKENDS)
     planners = tuple(planner) if planner else ("vmc", "interp", "contact")
     with ResumableProgress(f"compare {which}", out, "trials") as progress:
         paths = compare(which, out, planners=planners, protocol=protocol, workers=workers, quick=quick, seed=seed,

@@ -11,7 +11,7 @@ import pytest
 from vmgrasp.errors import ParameterError, UnknownNameError
 from vmgrasp.sweeps import runner as runner_module
 from vmgrasp.sweeps import sweep
-from vmgrasp.sweeps.backends import check_backend
+from vmgrasp.sweeps.backends import TRIAL_BACKENDS, check_backend
 from vmgrasp.sweeps.object_run import Jitter, run_objects
 from vmgrasp.sweeps.pipeline_run import run_pipeline
 
@@ -54,7 +54,7 @@ def test_an_interrupted_ray_sweep_resumes(threads_table, tmp_path, monkeypatch):
 
 
 def test_bad_backends_are_refused_before_anything_is_written(tmp_path):
-    with pytest.raises(UnknownNameError, match="unknown backend 'dask'; known: threads, ray"):
+    with pytest.raises(UnknownNameError, match="unknown backend 'dask'; known: threads, ray, warp"):
         check_backend("dask", 2)
     with pytest.raises(ParameterError, match="--ray-address is for the ray backend"):
         check_backend("threads", 2, "auto")
@@ -64,7 +64,7 @@ def test_bad_backends_are_refused_before_anything_is_written(tmp_path):
     r = subprocess.run([sys.executable, "-m", "vmgrasp", "sweep", "pose", "--out", str(never), "--backend", "dask"],
                        capture_output=True, text=True, timeout=120)  # fmt: skip
     assert r.returncode == 2
-    assert r.stderr.strip().splitlines() == ["error: unknown backend 'dask'; known: threads, ray"]
+    assert r.stderr.strip().splitlines() == ["error: unknown backend 'dask'; known: threads, ray, warp"]
     assert not never.exists()
 
 
@@ -117,11 +117,36 @@ def test_a_pipeline_batch_on_ray_gives_the_rows_of_one_process(tmp_path):
     assert [r["trial_id"] for r in ray.rows] == ["ycb_apple/0", "ycb_gelatin_box/0"]
 
 
+def test_the_warp_backend_is_for_sweeps_and_needs_its_extra(tmp_path, monkeypatch):
+    with pytest.raises(ParameterError, match="--ray-address is for the ray backend"):
+        check_backend("warp", 2, "auto")
+    with pytest.raises(ParameterError, match="workers must be 1 to 4096 for the warp backend"):
+        check_backend("warp", 0)
+    with pytest.raises(ParameterError, match="the warp backend evaluates sweeps .*this command takes threads or ray"):
+        check_backend("warp", 2, kinds=TRIAL_BACKENDS)
+    for command in (["objects", "run"], ["pipeline", "run"], ["compare", "objects"]):
+        never = tmp_path / "never"
+        r = subprocess.run([sys.executable, "-m", "vmgrasp", *command, "--out", str(never), "--backend", "warp"],
+                           capture_output=True, text=True, timeout=120)  # fmt: skip
+        assert r.returncode == 2, command
+        assert r.stderr.strip().splitlines() == [
+            "error: the warp backend evaluates sweeps (vmgrasp sweep, vmgrasp compare pose|size|all); "
+            "this command takes threads or ray"
+        ], command
+        assert not never.exists()
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "mujoco_warp" else real(name, *a))
+    with pytest.raises(ParameterError, match=r"the warp backend needs mujoco-warp: pip install '\.\[gpu\]'"):
+        check_backend("warp", 2)
+
+
 def test_object_and_pipeline_commands_refuse_a_bad_backend_before_writing(tmp_path):
     for command in (["objects", "run"], ["pipeline", "run"], ["compare", "objects"]):
         never = tmp_path / "never"
         r = subprocess.run([sys.executable, "-m", "vmgrasp", *command, "--out", str(never), "--backend", "dask"],
                            capture_output=True, text=True, timeout=120)  # fmt: skip
         assert r.returncode == 2, command
-        assert r.stderr.strip().splitlines() == ["error: unknown backend 'dask'; known: threads, ray"], command
+        assert r.stderr.strip().splitlines() == ["error: unknown backend 'dask'; known: threads, ray, warp"], command
         assert not never.exists()

@@ -204,6 +204,41 @@ def test_fit_of_a_flat_box_seen_from_one_side():
     assert sorted([best.sizes["width"], best.sizes["length"]]) == pytest.approx([0.08, 0.12], abs=0.005)
 
 
+def _noisy_along_rays(points, rng, sigma=0.0015, camera=CAMERA):
+    """A depth camera's error: along each point's ray from the camera."""
+    rays = points - np.asarray(camera)
+    rays /= np.linalg.norm(rays, axis=1, keepdims=True)
+    return points + rng.normal(0.0, sigma, len(points))[:, None] * rays
+
+
+def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
+    """Depth noise along the rays: a lying 1.7 cm rod (a flute) and a ball; the hand-set
+    answers: the rod's diameter and axis height, the ball's diameter and centre. The
+    silhouette fit alone comes out 3-5 mm thin and its centre pulled towards the camera."""
+    rng = np.random.default_rng(5)
+    r, length = 0.0085, 0.2
+    theta = rng.uniform(0, 2 * np.pi, 20000)
+    y = rng.uniform(-length / 2, length / 2, 20000)
+    normals = np.column_stack([np.cos(theta), np.zeros_like(y), np.sin(theta)])
+    rod = np.column_stack([r * np.cos(theta), y, r + r * np.sin(theta)])
+    pts = _noisy_along_rays(_seen(rod, normals), rng)
+    along = fit_cloud(_seg(pts), kind="cylinder", viewpoint=CAMERA).fit.best
+    silhouette = fit_cloud(_seg(pts), kind="cylinder").fit.best
+    assert along.sizes["diameter"] == pytest.approx(2 * r, abs=0.001)
+    assert silhouette.sizes["diameter"] < 2 * r - 0.002  # the bias the along-ray fit removes
+    assert along.pose.position[2] == pytest.approx(r, abs=0.001)
+    assert abs(along.pose.position[0]) < 0.001  # not pulled towards the camera (at -x)
+
+    rb, c = 0.035, np.array([0.0, 0.03, 0.035])
+    v = rng.normal(size=(12000, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    ball = _noisy_along_rays(_seen(c + rb * v, v), rng)
+    best = fit_cloud(_seg(ball), viewpoint=CAMERA).fit.best
+    assert best.kind == "sphere"
+    assert best.sizes["diameter"] == pytest.approx(2 * rb, abs=0.001)
+    np.testing.assert_allclose(best.pose.position, c, atol=0.001)
+
+
 def test_two_touching_objects_are_one_cluster_and_fit_as_one():
     a = object_from_template(Sphere(diameter=0.06, pose=Pose((0.0, -0.03, 0.03))))
     b = object_from_template(Sphere(diameter=0.06, pose=Pose((0.0, 0.03, 0.03))))

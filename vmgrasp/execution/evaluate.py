@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
+from vmgrasp.errors import UnknownNameError
 from vmgrasp.execution.objects import RealObject, object_from_template
 from vmgrasp.execution.protocols import LiftTest, Protocol, ShakeTest, get_protocol
 from vmgrasp.execution.world import World, build_world
@@ -246,17 +247,28 @@ def _shake_models(world: World, test: ShakeTest) -> list[mujoco.MjModel]:
     return out
 
 
-def evaluate_many(cases: Sequence[Case], *, protocol: str = "lift", nthread: int = 1) -> list[Outcome]:
+BACKENDS = ("cpu", "warp")
+"""Simulation backends of :func:`evaluate_many`: C MuJoCo rollouts (the default) or MuJoCo
+Warp worlds (vmgrasp.execution.warp_runner; needs ``pip install ".[gpu]"``)."""
+
+
+def evaluate_many(
+    cases: Sequence[Case], *, protocol: str = "lift", nthread: int = 1, backend: str = "cpu"
+) -> list[Outcome]:
     """Evaluate (plan, object) cases; outcomes in the order of ``cases``.
 
     Args:
         cases: the plans and objects.
         protocol: a protocol name (vmgrasp.execution.protocols.PROTOCOLS).
         nthread: rollout threads.
+        backend: "cpu" (C MuJoCo) or "warp" (MuJoCo Warp, on a GPU when one is seen).
 
     Raises:
-        UnknownNameError: for an unknown protocol.
+        UnknownNameError: for an unknown protocol or backend.
+        WarpUnavailableError: for the warp backend without mujoco-warp installed.
     """
+    if backend not in BACKENDS:
+        raise UnknownNameError("evaluation backend", backend, BACKENDS)
     proto = get_protocol(protocol)
     outcomes: list[Outcome | None] = [None] * len(cases)
     worlds = [build_world(c.plan.palm_pose, c.obj, c.plan.wrist()) for c in cases]
@@ -276,7 +288,12 @@ def evaluate_many(cases: Sequence[Case], *, protocol: str = "lift", nthread: int
         # palm pose keeps its q(t)) and the model sizes
         key = (id(case.plan.q), id(case.plan.times), m.nq, m.nv, m.nu, m.nbody, m.ngeom, m.nsensordata, m.nmesh)
         groups.setdefault(key, []).append(i)
-    runner = _Runner(nthread)
+    if backend == "warp":
+        from vmgrasp.execution.warp_runner import WarpRunner
+
+        runner = WarpRunner(nthread)
+    else:
+        runner = _Runner(nthread)
     try:
         for indices in groups.values():
             judged = _judge_watching_warnings([cases[i] for i in indices], [worlds[i] for i in indices], proto, runner)

@@ -32,12 +32,22 @@ scene gives for free: the object stands on the table plane. In two steps:
 
    A candidate's ``residual`` becomes the RMS distance [m] of the visible points to the
    refitted surface, its graspability is checked again, and the ranking (step 1's scores)
-   is kept, but for one case:
+   is kept, but for one case (step 3):
 3. **A ball is a ball.** A graspable sphere that fits the visible points within
    ``sphere_rms`` (about the depth noise) goes first. The shadows give a ball's completed
    hull vertical walls below its equator, so the hull alone can rank a cylinder above it
    (a racquetball at some yaws); the visible surface of a ball lies on a sphere to within
    the noise, and a cylinder's or a box's does not.
+
+4. **Along the rays.** A depth camera errs along its rays, not across the surface, and the
+   silhouette's farthest points (step 2) take the noise's outward tail on the side facing
+   the camera: the circle comes out pulled towards the camera and 3-5 mm too thin (the
+   1.7 cm flute fitted 1.3-1.4 cm, under what the wrap closes on; a 7.8 cm can 7.3-7.4 cm).
+   Given the camera's position, a cylinder's section and a sphere are refitted to the
+   points within ``ray_shell`` of them along their rays, by the signed distance along each
+   point's ray to where it meets the surface (soft-L1, reselecting ``iterations`` times):
+   the fit a depth camera's errors call for. A section the hull caps (step 2) keeps the
+   hull's. Chosen on the pipeline's tuning objects (benchmarks/tune_pipeline.py).
 
 The sizes of a partial view are biased (a sphere seen from one side, a box's hidden
 depth); the planner's tolerance absorbs that, and the pipeline's report measures the fit
@@ -78,6 +88,10 @@ class CloudFitSettings:
             distance is chosen whatever the hull's ranking (0: never; about the depth noise).
         shell: [m] the radius is the median distance of the band's points within this of
             the fitted circle (the farthest point of a direction is biased out by the noise).
+        along_rays: given the camera's position, refit a cylinder's section and a sphere
+            by the distance along each point's ray (step 4 of the module docstring).
+        ray_shell: [m] the along-ray refit uses the points within this of the surface along
+            their rays (about twice the depth noise; chosen in benchmarks/tune_pipeline.py).
     """
 
     upright_angle: float = 30.0
@@ -90,6 +104,8 @@ class CloudFitSettings:
     box_percentile: float = 0.5
     hull_caps_circle: bool = True
     sphere_rms: float = 0.002
+    along_rays: bool = True
+    ray_shell: float = 0.003
 
 
 @dataclass(frozen=True, eq=False)
@@ -120,13 +136,21 @@ def completed_cloud(seg: Segmentation) -> np.ndarray:
     return np.vstack([pts, pts - seg.height(pts)[:, None] * seg.normal[None, :]])
 
 
-def fit_cloud(seg: Segmentation, *, kind: str | None = None, settings: CloudFitSettings | None = None) -> CloudFit:
+def fit_cloud(
+    seg: Segmentation,
+    *,
+    kind: str | None = None,
+    settings: CloudFitSettings | None = None,
+    viewpoint: np.ndarray | tuple[float, float, float] | None = None,
+) -> CloudFit:
     """Fit the three templates to a segmented object's points (module docstring).
 
     Args:
         seg: the segmentation (the object's points and the table plane, world frame).
         kind: force this template kind.
         settings: the fit's numbers.
+        viewpoint: [m] the camera's position in the world (the rays' origin, for the
+            along-ray refit; None: no refit).
 
     Raises:
         SegmentationError: too few points to fit.
@@ -141,7 +165,8 @@ def fit_cloud(seg: Segmentation, *, kind: str | None = None, settings: CloudFitS
     completed = completed_cloud(seg)
     hull = trimesh.convex.convex_hull(completed)
     fit = fit_template(hull, kind=kind)
-    refined = [_refined(c, pts, completed, seg, s) for c in fit.candidates]
+    view = None if viewpoint is None or not s.along_rays else np.asarray(viewpoint, dtype=float)
+    refined = [_refined(c, pts, completed, seg, s, view) for c in fit.candidates]
     if kind is None and s.sphere_rms > 0:
         refined = _sphere_first(refined, s.sphere_rms)
     return CloudFit(
@@ -162,13 +187,20 @@ def _sphere_first(cands: list[TemplateCandidate], rms: float) -> list[TemplateCa
 
 
 def _refined(
-    c: TemplateCandidate, pts: np.ndarray, completed: np.ndarray, seg: Segmentation, s: CloudFitSettings
+    c: TemplateCandidate,
+    pts: np.ndarray,
+    completed: np.ndarray,
+    seg: Segmentation,
+    s: CloudFitSettings,
+    view: np.ndarray | None,
 ) -> TemplateCandidate:
     rot = c.pose.rotation
     centre = np.asarray(c.pose.position, dtype=float)
     why = c.reason.split("; residual")[0] + "; refitted to the visible points"
     if c.kind == "sphere":
         centre, radius = _fit_sphere(pts, centre, c.sizes["diameter"] / 2, s.loss_scale)
+        if view is not None:
+            centre, radius = _fit_along_rays(pts, _unit(pts - view), centre, radius, s)
         res = np.linalg.norm(pts - centre, axis=1) - radius
         sizes = {"diameter": 2 * radius}
     elif c.kind == "cylinder":
@@ -196,7 +228,12 @@ def _refined(
             (cu, cv), radius = _fit_circle(wall, np.array([cu, cv]), radius, s.loss_scale)
         dist = np.linalg.norm(flat - [cu, cv], axis=1)
         shell = np.abs(dist - radius) <= s.shell
-        if np.count_nonzero(shell) >= s.min_points:
+        if view is not None:  # the noise lies along the rays: the silhouette's circle is pulled towards the camera
+            rays = _unit(band - view)
+            rays = np.column_stack([rays @ u, rays @ v])  # in the section plane
+            across = np.linalg.norm(rays, axis=1) > 1e-3  # (a ray along the axis says nothing of the section)
+            (cu, cv), radius = _fit_along_rays(flat[across], _unit(rays[across]), np.array([cu, cv]), radius, s)
+        elif np.count_nonzero(shell) >= s.min_points:
             radius = float(np.median(dist[shell]))  # the silhouette's farthest points carry the noise's tail
         if radius <= c.sizes["diameter"] / 2 or not s.hull_caps_circle:
             centre = centre + cu * u + cv * v
@@ -231,6 +268,51 @@ def _silhouette(xy: np.ndarray, centre: np.ndarray, bins: int) -> np.ndarray:
     first[1:] = angle[order][1:] != angle[order][:-1]
     wall = xy[order[first]]
     return wall if len(wall) >= 3 else xy
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def along_ray_residual(points: np.ndarray, rays: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """Signed distance [m] from each point along its unit ray to where the ray first meets
+    the circle or sphere (``centre``, ``radius``) (positive: the point lies in front of it);
+    for a ray that misses it, the distance to the ray's closest approach, combined with how
+    far it misses (continuous at a tangent ray)."""
+    w = centre - points
+    tc = np.sum(w * rays, axis=1)  # along the ray to its closest approach to the centre
+    miss = np.sqrt(np.maximum(np.sum(w * w, axis=1) - tc**2, 0.0))
+    hits = miss <= radius
+    front = tc - np.sqrt(np.maximum(radius**2 - miss**2, 0.0))
+    return np.where(hits, front, np.sign(tc) * np.hypot(tc, miss - radius))
+
+
+def _fit_along_rays(
+    points: np.ndarray,
+    rays: np.ndarray,
+    c0: np.ndarray,
+    r0: float,
+    s: CloudFitSettings,
+) -> tuple[np.ndarray, float]:
+    """The circle or sphere refitted to the points within ``s.ray_shell`` of it along their rays
+    (soft-L1, ``s.iterations`` rounds, each reselecting): a depth camera's noise lies along
+    the rays, so this is the fit its errors call for; the last good fit (at first ``c0``,
+    ``r0``) stays when too few points are near it or the fit diverges."""
+    from scipy.optimize import least_squares
+
+    k = points.shape[1]
+    x = np.array([*c0, r0], dtype=float)
+    for _ in range(s.iterations):
+        near = np.abs(along_ray_residual(points, rays, x[:k], x[k])) <= s.ray_shell
+        if np.count_nonzero(near) < s.min_points:
+            break
+        p, d = points[near], rays[near]
+        sol = least_squares(lambda y, p=p, d=d: along_ray_residual(p, d, y[:k], y[k]), x, loss="soft_l1",
+                            f_scale=s.loss_scale)  # fmt: skip
+        if not (np.all(np.isfinite(sol.x)) and sol.x[k] > 0):
+            break  # diverged (a surface far from this kind): the start stands
+        x = sol.x
+    return x[:k], float(x[k])
 
 
 def _fit_circle(xy: np.ndarray, c0: np.ndarray, r0: float, scale: float) -> tuple[np.ndarray, float]:

@@ -1,4 +1,5 @@
-"""Where a batch of trials is evaluated: rollout threads in this process, or Ray tasks.
+"""Where a batch of trials is evaluated: rollout threads in this process, Ray tasks, or
+MuJoCo Warp worlds.
 
 Both backends take the same cases and return their outcomes in order; the driver (the
 sweep runner) appends them to the results table, so the single-writer lock and resumption
@@ -20,6 +21,13 @@ and one batched rollout. ``address`` None starts a local Ray instance with ``wor
 for the sweep and stops it afterwards; "auto" or "HOST:PORT" joins an existing cluster
 (``ray start --head``, ``ray up``, KubeRay), where ``workers`` is the number of tasks per
 batch in flight.
+
+``warp`` (sweeps only; the optional extra ``pip install ".[gpu]"``): each batch's cases
+stepped at once as MuJoCo Warp worlds (vmgrasp.execution.warp_runner), on a GPU when Warp
+sees one; ``workers`` scales the batch (BATCH x workers cases per call, up to
+``MAX_WARP_WORKERS``), as a GPU wants thousands of worlds. Its physics is MuJoCo Warp's, in
+float32, so a case near a limit can be judged otherwise than by the C judge
+(benchmarks/warp_agreement.py measures how often).
 """
 
 from __future__ import annotations
@@ -33,14 +41,20 @@ from vmgrasp.errors import ParameterError
 from vmgrasp.execution import Case, evaluate_many
 from vmgrasp.outcome import Outcome
 
-BACKENDS = ("threads", "ray")
+BACKENDS = ("threads", "ray", "warp")
 """The evaluation backends, the default first."""
+
+TRIAL_BACKENDS = ("threads", "ray")
+"""The backends of the object runs and the pipeline batches (one task per object or trial)."""
 
 CHUNK = 8
 """Cases per Ray task (the runner's batch is CHUNK x workers cases: one task per worker)."""
 
 MAX_RAY_WORKERS = 4096
 """Largest number of Ray tasks per batch a sweep may ask for."""
+
+MAX_WARP_WORKERS = 4096
+"""Largest batch multiplier of the warp backend (BATCH x this many worlds per call)."""
 
 
 class ThreadBackend:
@@ -61,6 +75,26 @@ class ThreadBackend:
 
     def close(self) -> None:
         """Nothing to release."""
+
+
+class WarpBackend:
+    """MuJoCo Warp worlds in this process (module docstring).
+
+    Args:
+        workers: the batch multiplier (the runner's batches are BATCH x workers cases).
+    """
+
+    name = "warp"
+
+    def __init__(self, workers: int) -> None:
+        self.workers = workers
+
+    def evaluate(self, cases: Sequence[Case], protocol: str) -> list[Outcome]:
+        """The outcomes of ``cases`` under ``protocol``, in order."""
+        return evaluate_many(cases, protocol=protocol, backend="warp")
+
+    def close(self) -> None:
+        """Nothing to release (the runner frees its device arrays)."""
 
 
 def _evaluate_chunk(cases: list[Case], protocol: str) -> list[Outcome]:
@@ -137,23 +171,42 @@ class RayBackend:
         self._owns = False
 
 
-def check_backend(name: str, workers: int, address: str | None = None) -> None:
+def check_backend(
+    name: str, workers: int, address: str | None = None, kinds: Sequence[str] = BACKENDS
+) -> None:
     """Refuse a backend that cannot be made, before anything is started or written.
+
+    Args:
+        name: the backend.
+        workers: its worker count.
+        address: a Ray cluster's address (ray only).
+        kinds: the backends the caller runs on (TRIAL_BACKENDS: no warp).
 
     Raises:
         UnknownNameError: an unknown backend.
-        ParameterError: an address for the threads backend, a bad worker count, or Ray
-            not installed.
+        ParameterError: a backend this caller does not run on, an address for a backend
+            other than ray, a bad worker count, or Ray or mujoco-warp not installed.
     """
+    import importlib.util
+
     from vmgrasp.errors import UnknownNameError
     from vmgrasp.sweeps.runner import check_workers
 
     if name not in BACKENDS:
         raise UnknownNameError("backend", str(name), BACKENDS)
+    if name not in kinds:
+        raise ParameterError(f"the {name} backend evaluates sweeps (vmgrasp sweep, vmgrasp compare pose|size|all); "
+                             f"this command takes {' or '.join(kinds)}")  # fmt: skip
+    if name in ("threads", "warp") and address is not None:
+        raise ParameterError("--ray-address is for the ray backend (add --backend ray)")
     if name == "threads":
-        if address is not None:
-            raise ParameterError("--ray-address is for the ray backend (add --backend ray)")
         check_workers(workers)
+        return
+    if name == "warp":
+        if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WARP_WORKERS:
+            raise ParameterError(f"workers must be 1 to {MAX_WARP_WORKERS} for the warp backend, got {workers}")
+        if importlib.util.find_spec("mujoco_warp") is None:
+            raise ParameterError("the warp backend needs mujoco-warp: pip install '.[gpu]' (or 'vmgrasp[gpu]')")
         return
     if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_RAY_WORKERS:
         raise ParameterError(f"workers must be 1 to {MAX_RAY_WORKERS} for the ray backend, got {workers}")
@@ -165,22 +218,29 @@ def check_backend(name: str, workers: int, address: str | None = None) -> None:
         raise ParameterError("the ray backend needs Ray: pip install 'vmgrasp[ray]'") from None
 
 
-def make_backend(name: str, workers: int, address: str | None = None) -> ThreadBackend | RayBackend:
-    """The backend called ``name`` ("threads" or "ray"), started.
+Backend = ThreadBackend | RayBackend | WarpBackend
+
+
+def make_backend(name: str, workers: int, address: str | None = None, kinds: Sequence[str] = BACKENDS) -> Backend:
+    """The backend called ``name`` ("threads", "ray" or "warp"), started.
 
     Raises:
         UnknownNameError, ParameterError: as :func:`check_backend`, or Ray unreachable.
     """
-    check_backend(name, workers, address)
+    check_backend(name, workers, address, kinds)
+    if name == "warp":
+        return WarpBackend(workers)
     return ThreadBackend(workers) if name == "threads" else RayBackend(workers, address)
 
 
 @contextmanager
-def started_backend(name: str, workers: int, address: str | None = None) -> Iterator[ThreadBackend | RayBackend]:
+def started_backend(
+    name: str, workers: int, address: str | None = None, kinds: Sequence[str] = BACKENDS
+) -> Iterator[Backend]:
     """:func:`make_backend`, closed on leaving the block (a local Ray instance is stopped
     whatever happens inside). Callers start it before they create their output folder, so
     that a Ray cluster that cannot be reached leaves nothing on disk."""
-    backend = make_backend(name, workers, address)
+    backend = make_backend(name, workers, address, kinds)
     try:
         yield backend
     finally:

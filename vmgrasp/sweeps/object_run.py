@@ -253,12 +253,12 @@ def run_objects(
         SweepError: the folder holds a run of another protocol or seed, or is being written.
         TemplateError: a bad objects folder.
     """
-    from vmgrasp.sweeps.backends import RayBackend, check_backend, started_backend
+    from vmgrasp.sweeps.backends import TRIAL_BACKENDS, RayBackend, check_backend, started_backend
     from vmgrasp.sweeps.object_report import write_report
 
     start = time.perf_counter()
     get_protocol(protocol)
-    check_backend(backend, workers, ray_address)
+    check_backend(backend, workers, ray_address, TRIAL_BACKENDS)
     jitter = jitter or Jitter()
     if objects_dir is not None:
         objs = load_set(objects_dir)
@@ -275,7 +275,7 @@ def run_objects(
     folder = Path(out)
     trials = jitter.count + 1
     # the backend first (a Ray instance that cannot start leaves no folder behind)
-    with started_backend(backend, workers, ray_address) as evaluator:
+    with started_backend(backend, workers, ray_address, TRIAL_BACKENDS) as evaluator:
         folder.mkdir(parents=True, exist_ok=True)
         with SweepLock(folder):
             table = ResultsTable.open(folder, protocol, seed, COLUMNS)

@@ -296,7 +296,7 @@ def run_trial_traced(
             return stopped("segmentation", "failure", f"segmentation: {exc}")
         lap("segmentation")
         try:
-            fit = fit_cloud(seg, kind=kind, settings=s.fit)
+            fit = fit_cloud(seg, kind=kind, settings=s.fit, viewpoint=camera.position)
         except (SegmentationError, TemplateError) as exc:
             lap("fit")
             return stopped("fit", "failure", f"fit: {exc}")

@@ -24,7 +24,7 @@ import mujoco
 from vmgrasp import __version__
 from vmgrasp.errors import ParameterError
 from vmgrasp.objects import load
-from vmgrasp.sweeps.backends import RayBackend, check_backend, started_backend
+from vmgrasp.sweeps.backends import TRIAL_BACKENDS, RayBackend, check_backend, started_backend
 from vmgrasp.sweeps.object_run import ObjectRunOutputs
 from vmgrasp.sweeps.pipeline import PipelineSettings, PipelineTrial, run_trial
 from vmgrasp.sweeps.table import ResultsTable, SweepError, SweepLock, check_planner
@@ -206,7 +206,7 @@ def run_pipeline(
     start = time.perf_counter()
     if isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= MAX_TRIALS:
         raise ParameterError(f"trials must be 1 to {MAX_TRIALS}, got {trials}")
-    check_backend(backend, workers, ray_address)
+    check_backend(backend, workers, ray_address, TRIAL_BACKENDS)
     settings = settings or PipelineSettings()
     specs = list(dict.fromkeys(str(o) for o in (objects if objects is not None else PAPER_SET)))
     if not specs:
@@ -214,7 +214,7 @@ def run_pipeline(
     named = {load(s).name: s for s in specs}  # an unknown name is refused before any work
     order = [f"{n}/{t}" for n in named for t in range(trials)]
     # the backend first (a Ray instance that cannot start leaves no folder behind)
-    with started_backend(backend, workers, ray_address) as evaluator:
+    with started_backend(backend, workers, ray_address, TRIAL_BACKENDS) as evaluator:
         ray = evaluator if isinstance(evaluator, RayBackend) else None
         return _run(Path(out), named, order, trials, seed, workers, settings, on_progress, compare, ray, start)
 

@@ -17,7 +17,7 @@ from vmgrasp.outcome import Outcome
 from vmgrasp.plan_file import Plan
 from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose
-from vmgrasp.sweeps.backends import RayBackend, ThreadBackend
+from vmgrasp.sweeps.backends import Backend, ThreadBackend
 from vmgrasp.sweeps.table import ResultsTable
 from vmgrasp.sweeps.trials import Trial, pose_series
 from vmgrasp.sweeps.variants import deciding, unplanned, variants_for, vote
@@ -84,7 +84,7 @@ class TrialRunner:
         overrides: Mapping[str, float] | None = None,
         pregrasp: Mapping[str, Mapping[str, Any]] | None = None,
         planner: str = "vmc",
-        backend: ThreadBackend | RayBackend | None = None,
+        backend: Backend | None = None,
     ) -> None:
         self.protocol = protocol
         self.backend = backend if backend is not None else ThreadBackend(workers)
