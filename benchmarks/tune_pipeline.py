@@ -33,16 +33,19 @@ def _fit(**changes):
 CANDIDATES = {
     # a cylinder's section: the circle through the seen wall, or the hull's section where the circle is wider
     # (run before the sphere rule existed: 12 / 54 against 16 / 54; hull_caps_circle adopted)
-    "circle always": _fit(hull_caps_circle=False, sphere_rms=0.0, along_rays=False),
-    "hull caps the circle": _fit(hull_caps_circle=True, sphere_rms=0.0, along_rays=False),
+    "circle always": _fit(hull_caps_circle=False, sphere_rms=0.0, along_rays=()),
+    "hull caps the circle": _fit(hull_caps_circle=True, sphere_rms=0.0, along_rays=()),
     # then: a graspable sphere fitting the seen points within sphere_rms goes first
-    "hull caps, sphere within 2 mm first": _fit(hull_caps_circle=True, sphere_rms=0.002, along_rays=False),
-    "hull caps, sphere within 3 mm first": _fit(hull_caps_circle=True, sphere_rms=0.003, along_rays=False),
+    "hull caps, sphere within 2 mm first": _fit(hull_caps_circle=True, sphere_rms=0.002, along_rays=()),
+    "hull caps, sphere within 3 mm first": _fit(hull_caps_circle=True, sphere_rms=0.003, along_rays=()),
     # then: circles and spheres refitted along the camera's rays (the depth noise's direction)
-    # (90 trials: 21, 24 and 21 against 23; 3 mm adopted; the fit errors in docs/pipeline.md)
-    "along the rays, within 4 mm": _fit(along_rays=True, ray_shell=0.004),
-    "along the rays, within 3 mm (adopted)": _fit(along_rays=True, ray_shell=0.003),
-    "along the rays, within 6 mm": _fit(along_rays=True, ray_shell=0.006),
+    # (90 trials: 21, 24 and 21 against 23; 3 mm adopted; cylinders only 22, spheres only 25: within three
+    # trials of each other, both kinds kept for the fit errors they remove, docs/pipeline.md)
+    "along the rays, within 4 mm": _fit(ray_shell=0.004),
+    "along the rays, within 3 mm (adopted)": _fit(ray_shell=0.003),
+    "along the rays, within 6 mm": _fit(ray_shell=0.006),
+    "along the rays, cylinders only": _fit(along_rays=("cylinder",)),
+    "along the rays, spheres only": _fit(along_rays=("sphere",)),
 }
 
 

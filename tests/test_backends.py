@@ -14,6 +14,7 @@ from vmgrasp.sweeps import sweep
 from vmgrasp.sweeps.backends import TRIAL_BACKENDS, check_backend
 from vmgrasp.sweeps.object_run import Jitter, run_objects
 from vmgrasp.sweeps.pipeline_run import run_pipeline
+from vmgrasp.sweeps.table import PHYSICS_FILE, SweepError, check_physics
 
 pytest.importorskip("ray")
 
@@ -140,6 +141,32 @@ def test_the_warp_backend_is_for_sweeps_and_needs_its_extra(tmp_path, monkeypatc
     monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "mujoco_warp" else real(name, *a))
     with pytest.raises(ParameterError, match=r"the warp backend needs mujoco-warp: pip install '\.\[gpu\]'"):
         check_backend("warp", 2)
+
+    from vmgrasp.execution import warp_runner
+    from vmgrasp.sweeps.backends import WarpBackend
+
+    def bad_device():
+        raise ValueError("Invalid device identifier 'cuda:7'")
+
+    monkeypatch.setattr(warp_runner, "default_device", bad_device)  # a bad VMGRASP_WARP_DEVICE, say
+    with pytest.raises(ParameterError, match="the warp backend cannot start: Invalid device identifier 'cuda:7'"):
+        WarpBackend(2)
+
+
+def test_a_folder_keeps_one_simulators_verdicts(tmp_path):
+    """MuJoCo Warp's float32 verdicts never join C MuJoCo's in one results table."""
+    c_folder, warp_folder = tmp_path / "c", tmp_path / "warp"
+    c_folder.mkdir()
+    warp_folder.mkdir()
+    check_physics(c_folder, "mujoco", has_rows=False)
+    assert not (c_folder / PHYSICS_FILE).exists()  # C MuJoCo's folders stay as they were
+    with pytest.raises(SweepError, match="holds trials judged by mujoco; use another --out for mujoco-warp"):
+        check_physics(c_folder, "mujoco-warp", has_rows=True)
+    check_physics(warp_folder, "mujoco-warp", has_rows=False)
+    assert (warp_folder / PHYSICS_FILE).read_text() == "mujoco-warp\n"
+    check_physics(warp_folder, "mujoco-warp", has_rows=True)  # its own resume
+    with pytest.raises(SweepError, match="holds trials judged by mujoco-warp; use another --out for mujoco"):
+        check_physics(warp_folder, "mujoco", has_rows=True)
 
 
 def test_object_and_pipeline_commands_refuse_a_bad_backend_before_writing(tmp_path):

@@ -8,10 +8,10 @@ import sys
 import numpy as np
 import pytest
 
-from vmgrasp.errors import SegmentationError
+from vmgrasp.errors import SegmentationError, TemplateError
 from vmgrasp.execution import object_from_template
 from vmgrasp.perception.camera import DepthCamera
-from vmgrasp.perception.cloud_fit import fit_cloud
+from vmgrasp.perception.cloud_fit import CloudFitSettings, fit_cloud
 from vmgrasp.perception.noise import DepthNoise
 from vmgrasp.perception.scene import Table, camera_scene
 from vmgrasp.perception.segmentation import Segmentation, SegmentationSettings, segment
@@ -212,9 +212,11 @@ def _noisy_along_rays(points, rng, sigma=0.0015, camera=CAMERA):
 
 
 def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
-    """Depth noise along the rays: a lying 1.7 cm rod (a flute) and a ball; the hand-set
-    answers: the rod's diameter and axis height, the ball's diameter and centre. The
-    silhouette fit alone comes out 3-5 mm thin and its centre pulled towards the camera."""
+    """Depth noise along the rays: a lying 1.7 cm rod (a flute); the hand-set answers: its
+    diameter and axis height. The silhouette fit alone comes out more than 2 mm thin (3-5 mm
+    on the shipped flute's images). Then a ball: the refit keeps it within 1 mm (the radial
+    fit alone is near that too on a ball: this half guards the sphere's refit, it does not
+    show a gain). And the settings refuse what is not a tuple of kinds."""
     rng = np.random.default_rng(5)
     r, length = 0.0085, 0.2
     theta = rng.uniform(0, 2 * np.pi, 20000)
@@ -237,6 +239,8 @@ def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
     assert best.kind == "sphere"
     assert best.sizes["diameter"] == pytest.approx(2 * rb, abs=0.001)
     np.testing.assert_allclose(best.pose.position, c, atol=0.001)
+    with pytest.raises(TemplateError, match="along_rays must be a tuple of cylinder, sphere, got True"):
+        CloudFitSettings(along_rays=True)
 
 
 def test_two_touching_objects_are_one_cluster_and_fit_as_one():

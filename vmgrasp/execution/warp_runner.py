@@ -213,6 +213,15 @@ def _get_field(model: Any, name: str) -> Any:
     return model
 
 
+def _size_overflows(mjw: Any) -> int:
+    """The bits of MuJoCo Warp's overflow mask that larger contact and constraint arrays
+    cure (its mask also flags solver iteration limits, which doubling cannot)."""
+    flags = mjw.OverflowType if hasattr(mjw, "OverflowType") else None
+    if flags is None:
+        from mujoco_warp._src.types import OverflowType as flags  # noqa: N813
+    return int(flags.NEFC | flags.NJMAX_NNZ | flags.BROADPHASE | flags.NARROWPHASE | flags.CCD)
+
+
 @dataclasses.dataclass
 class _Batch:
     """Worlds that step together: their indices in the group, the device model, its data."""
@@ -416,8 +425,8 @@ class WarpRunner:
                         mjw.get_state(m, d, state_out, int(_STATE_SPEC))
                         recorded.append(state_out.numpy().astype(float))
                 sensors[idx, done : done + n] = sens.numpy()[:n].transpose(1, 0, 2)
-                if d.overflow.numpy().any():
-                    return False
+                if int(d.overflow.numpy().max(initial=0)) & _size_overflows(mjw):
+                    return False  # (solver iteration limits and the like are not a lack of room)
                 done += n
             mjw.get_state(m, d, state_out, int(_STATE_SPEC))
             out_states[idx] = state_out.numpy()

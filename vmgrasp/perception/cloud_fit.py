@@ -88,8 +88,9 @@ class CloudFitSettings:
             distance is chosen whatever the hull's ranking (0: never; about the depth noise).
         shell: [m] the radius is the median distance of the band's points within this of
             the fitted circle (the farthest point of a direction is biased out by the noise).
-        along_rays: given the camera's position, refit a cylinder's section and a sphere
-            by the distance along each point's ray (step 4 of the module docstring).
+        along_rays: the kinds whose fit, given the camera's position, is refitted by the
+            distance along each point's ray (a cylinder's section, a sphere: step 4 of the
+            module docstring; empty: none).
         ray_shell: [m] the along-ray refit uses the points within this of the surface along
             their rays (about twice the depth noise; chosen in benchmarks/tune_pipeline.py).
     """
@@ -104,8 +105,13 @@ class CloudFitSettings:
     box_percentile: float = 0.5
     hull_caps_circle: bool = True
     sphere_rms: float = 0.002
-    along_rays: bool = True
+    along_rays: tuple[str, ...] = ("cylinder", "sphere")
     ray_shell: float = 0.003
+
+    def __post_init__(self) -> None:
+        kinds = ("cylinder", "sphere")
+        if not isinstance(self.along_rays, tuple) or any(k not in kinds for k in self.along_rays):
+            raise TemplateError(f"cloud fit along_rays must be a tuple of {', '.join(kinds)}, got {self.along_rays!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,8 +171,8 @@ def fit_cloud(
     completed = completed_cloud(seg)
     hull = trimesh.convex.convex_hull(completed)
     fit = fit_template(hull, kind=kind)
-    view = None if viewpoint is None or not s.along_rays else np.asarray(viewpoint, dtype=float)
-    refined = [_refined(c, pts, completed, seg, s, view) for c in fit.candidates]
+    view = None if viewpoint is None else np.asarray(viewpoint, dtype=float)
+    refined = [_refined(c, pts, completed, seg, s, view if c.kind in s.along_rays else None) for c in fit.candidates]
     if kind is None and s.sphere_rms > 0:
         refined = _sphere_first(refined, s.sphere_rms)
     return CloudFit(
@@ -200,7 +206,7 @@ def _refined(
     if c.kind == "sphere":
         centre, radius = _fit_sphere(pts, centre, c.sizes["diameter"] / 2, s.loss_scale)
         if view is not None:
-            centre, radius = _fit_along_rays(pts, _unit(pts - view), centre, radius, s)
+            centre, radius, _ = _fit_along_rays(pts, _unit(pts - view), centre, radius, s)
         res = np.linalg.norm(pts - centre, axis=1) - radius
         sizes = {"diameter": 2 * radius}
     elif c.kind == "cylinder":
@@ -228,12 +234,14 @@ def _refined(
             (cu, cv), radius = _fit_circle(wall, np.array([cu, cv]), radius, s.loss_scale)
         dist = np.linalg.norm(flat - [cu, cv], axis=1)
         shell = np.abs(dist - radius) <= s.shell
+        refitted = False
         if view is not None:  # the noise lies along the rays: the silhouette's circle is pulled towards the camera
             rays = _unit(band - view)
             rays = np.column_stack([rays @ u, rays @ v])  # in the section plane
             across = np.linalg.norm(rays, axis=1) > 1e-3  # (a ray along the axis says nothing of the section)
-            (cu, cv), radius = _fit_along_rays(flat[across], _unit(rays[across]), np.array([cu, cv]), radius, s)
-        elif np.count_nonzero(shell) >= s.min_points:
+            (cu, cv), radius, refitted = _fit_along_rays(flat[across], _unit(rays[across]), np.array([cu, cv]),
+                                                         radius, s)  # fmt: skip
+        if not refitted and np.count_nonzero(shell) >= s.min_points:
             radius = float(np.median(dist[shell]))  # the silhouette's farthest points carry the noise's tail
         if radius <= c.sizes["diameter"] / 2 or not s.hull_caps_circle:
             centre = centre + cu * u + cv * v
@@ -293,15 +301,19 @@ def _fit_along_rays(
     c0: np.ndarray,
     r0: float,
     s: CloudFitSettings,
-) -> tuple[np.ndarray, float]:
+) -> tuple[np.ndarray, float, bool]:
     """The circle or sphere refitted to the points within ``s.ray_shell`` of it along their rays
     (soft-L1, ``s.iterations`` rounds, each reselecting): a depth camera's noise lies along
-    the rays, so this is the fit its errors call for; the last good fit (at first ``c0``,
-    ``r0``) stays when too few points are near it or the fit diverges."""
+    the rays, so this is the fit its errors call for. Returns (centre, radius, whether a
+    round fitted): the last good fit, ``c0`` and ``r0`` when too few points are near them
+    or the first round diverges. For a cylinder's section (points and rays projected into
+    the plane across its axis) the distances are in that plane: along the rays times the
+    cosine of their angle to the plane."""
     from scipy.optimize import least_squares
 
     k = points.shape[1]
     x = np.array([*c0, r0], dtype=float)
+    fitted = False
     for _ in range(s.iterations):
         near = np.abs(along_ray_residual(points, rays, x[:k], x[k])) <= s.ray_shell
         if np.count_nonzero(near) < s.min_points:
@@ -310,9 +322,9 @@ def _fit_along_rays(
         sol = least_squares(lambda y, p=p, d=d: along_ray_residual(p, d, y[:k], y[k]), x, loss="soft_l1",
                             f_scale=s.loss_scale)  # fmt: skip
         if not (np.all(np.isfinite(sol.x)) and sol.x[k] > 0):
-            break  # diverged (a surface far from this kind): the start stands
-        x = sol.x
-    return x[:k], float(x[k])
+            break  # diverged (a surface far from this kind): the last good fit stands
+        x, fitted = sol.x, True
+    return x[:k], float(x[k]), fitted
 
 
 def _fit_circle(xy: np.ndarray, c0: np.ndarray, r0: float, scale: float) -> tuple[np.ndarray, float]:

@@ -1,10 +1,12 @@
 """Where a batch of trials is evaluated: rollout threads in this process, Ray tasks, or
 MuJoCo Warp worlds.
 
-Both backends take the same cases and return their outcomes in order; the driver (the
+Every backend takes the same cases and returns their outcomes in order; the driver (the
 sweep runner) appends them to the results table, so the single-writer lock and resumption
 work the same whichever evaluates. A case's outcome does not depend on which other cases
-share its batch (each rollout is its own simulation), so both give the same table.
+share its batch (each rollout is its own simulation), so threads and Ray give the same
+table; warp's physics is MuJoCo Warp's, so a folder records it
+(vmgrasp.sweeps.table.PHYSICS_FILE) and is not resumed by the other simulator.
 
 ``threads`` (the default): ``vmgrasp.execution.evaluate_many`` with ``workers`` rollout
 threads (MuJoCo's own ``mujoco.rollout``, in C).
@@ -25,7 +27,8 @@ batch in flight.
 ``warp`` (sweeps only; the optional extra ``pip install ".[gpu]"``): each batch's cases
 stepped at once as MuJoCo Warp worlds (vmgrasp.execution.warp_runner), on a GPU when Warp
 sees one; ``workers`` scales the batch (BATCH x workers cases per call, up to
-``MAX_WARP_WORKERS``), as a GPU wants thousands of worlds. Its physics is MuJoCo Warp's, in
+``MAX_WARP_WORKERS``), as a GPU wants thousands of worlds; within a call, the cases that
+share a plan and a model's structure step together, one such group after another. Its physics is MuJoCo Warp's, in
 float32, so a case near a limit can be judged otherwise than by the C judge
 (benchmarks/warp_agreement.py measures how often).
 """
@@ -87,7 +90,14 @@ class WarpBackend:
     name = "warp"
 
     def __init__(self, workers: int) -> None:
+        from vmgrasp.execution.warp_runner import default_device
+
         self.workers = workers
+        try:  # before any folder is made: a broken install or a bad device name is one error
+            self.device = default_device()
+        except Exception as exc:  # noqa: BLE001 - Warp raises plain errors for a bad device
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            raise ParameterError(f"the warp backend cannot start: {first}") from None
 
     def evaluate(self, cases: Sequence[Case], protocol: str) -> list[Outcome]:
         """The outcomes of ``cases`` under ``protocol``, in order."""

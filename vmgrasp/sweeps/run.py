@@ -16,7 +16,7 @@ from vmgrasp.sweeps.backends import check_backend, started_backend
 from vmgrasp.sweeps.plots import pose_chart, size_chart
 from vmgrasp.sweeps.report import write_report
 from vmgrasp.sweeps.runner import TrialRunner, run_sweep
-from vmgrasp.sweeps.table import ResultsTable, SweepLock, check_planner
+from vmgrasp.sweeps.table import ResultsTable, SweepLock, check_physics, check_planner
 from vmgrasp.sweeps.tolerance import pose_intervals, shared_ranges, size_intervals, size_points
 from vmgrasp.sweeps.trials import SWEEPS, check_grasps, params_trials, pose_series, size_trials
 
@@ -59,8 +59,10 @@ def sweep(
         planner: what makes the plans: "vmc", the "interp" ablation or the "contact"
             baseline, whose cases each try three generated grasps and succeed when two do
             (a folder holds one planner's sweep: vmgrasp.sweeps.table.PLANNER_FILE records it).
-        backend: "threads" (rollout threads here) or "ray" (Ray tasks; vmgrasp.sweeps.backends).
-            The driver appends every batch to the table either way; both give the same table.
+        backend: "threads" (rollout threads here), "ray" (Ray tasks) or "warp" (MuJoCo Warp
+            worlds; vmgrasp.sweeps.backends). The driver appends every batch to the table
+            either way; threads and Ray give the same table, and a folder judged by MuJoCo
+            Warp records it (vmgrasp.sweeps.table.PHYSICS_FILE) and takes no other backend.
         ray_address: for "ray": None starts a local instance with ``workers`` CPUs,
             "auto" or "HOST:PORT" joins a cluster (``workers`` tasks per batch).
 
@@ -95,6 +97,7 @@ def _run(which, folder, names, protocol, workers, quick, seed, on_progress, plan
     with SweepLock(folder):
         table = ResultsTable.open(folder, protocol, seed)
         check_planner(folder, planner, bool(table.rows))
+        check_physics(folder, "mujoco-warp" if evaluator.name == "warp" else "mujoco", bool(table.rows))
         runner = TrialRunner(protocol, seed, workers, planner=planner, backend=evaluator)
         run_sweep(table, runner, fixed, pose_grasps, quick, on_progress)
         order = [t.trial_id for t in fixed] + [t.trial_id for zero, steps in pose_series(pose_grasps, quick)
@@ -112,5 +115,6 @@ def _run(which, folder, names, protocol, workers, quick, seed, on_progress, plan
         versions = f"vmgrasp {__version__}, MuJoCo {mujoco.__version__}, seed {seed}"
         versions += f", planner {planner}" if planner != "vmc" else ""
         versions += ", quick grid" if quick else ""
+        versions += ", judged by MuJoCo Warp (float32)" if evaluator.name == "warp" else ""
         report = write_report(rows, folder / "report.md", protocol=protocol, versions=versions)
     return SweepOutputs(table.path, size_png, pose_png, report)

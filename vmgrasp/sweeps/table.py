@@ -171,3 +171,28 @@ def check_planner(folder: Path, planner: str, has_rows: bool) -> None:
         raise SweepError(f"{folder} holds trials planned with {recorded}; use another --out for planner {planner}")
     if not path.is_file():
         write_text_atomic(path, planner + "\n")
+
+
+PHYSICS_FILE = "physics.txt"
+"""Which simulator judged a results folder's trials, written only for MuJoCo Warp
+("mujoco-warp"); absent: C MuJoCo."""
+
+
+def check_physics(folder: Path, physics: str, has_rows: bool) -> None:
+    """Refuse to mix two simulators' verdicts in one folder (MuJoCo Warp runs in float32 and
+    can judge a case near a limit otherwise); record MuJoCo Warp in a new folder.
+
+    Args:
+        folder: the results folder.
+        physics: "mujoco" (the C judge) or "mujoco-warp".
+        has_rows: whether the folder already holds trials.
+
+    Raises:
+        SweepError: the folder holds the other simulator's trials.
+    """
+    path = folder / PHYSICS_FILE
+    recorded = path.read_text().strip() if path.is_file() else ("mujoco" if has_rows else None)
+    if recorded is not None and recorded != physics:
+        raise SweepError(f"{folder} holds trials judged by {recorded}; use another --out for {physics}")
+    if physics != "mujoco" and not path.is_file():
+        write_text_atomic(path, physics + "\n")
