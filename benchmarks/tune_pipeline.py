@@ -26,7 +26,8 @@ OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
 
 
 def _fit(**changes):
-    base = PipelineSettings()
+    base = PipelineSettings(com_cell=0.0, seen_com_margin=0.01)  # (the hull's centre of mass 1 cm behind an edge,
+    # as these were compared)
     return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **changes))
 
 
@@ -42,10 +43,21 @@ CANDIDATES = {
     # (90 trials: 21, 24 and 21 against 23; 3 mm adopted; cylinders only 22, spheres only 25: within three
     # trials of each other, both kinds kept for the fit errors they remove, docs/pipeline.md)
     "along the rays, within 4 mm": _fit(ray_shell=0.004),
-    "along the rays, within 3 mm (adopted)": _fit(ray_shell=0.003),
+    "along the rays, within 3 mm": _fit(ray_shell=0.003),
     "along the rays, within 6 mm": _fit(ray_shell=0.006),
     "along the rays, cylinders only": _fit(along_rays=("cylinder",)),
     "along the rays, spheres only": _fit(along_rays=("sphere",)),
+    # then (along the rays within 3 mm): the perceived object's centre of mass, for a lying handle at a table's
+    # edge, from a height field of the cloud instead of the completed cloud's hull's centroid
+    "height-field centre of mass, 5 mm columns": PipelineSettings(com_cell=0.005, seen_com_margin=0.01),
+    "height-field centre of mass, 10 mm columns": PipelineSettings(com_cell=0.01, seen_com_margin=0.01),
+    # and the perceived centre of mass kept further behind the edge (one view misplaces a real one by 1-2 cm)
+    "hull centre of mass, 2 cm behind the edge": PipelineSettings(com_cell=0.0, seen_com_margin=0.02),
+    "hull centre of mass, 3 cm behind the edge": PipelineSettings(com_cell=0.0, seen_com_margin=0.03),
+    "height-field centre of mass, 2 cm behind the edge": PipelineSettings(com_cell=0.005, seen_com_margin=0.02),
+    "height-field centre of mass, 3 cm behind the edge (adopted)": PipelineSettings(com_cell=0.005,
+                                                                                     seen_com_margin=0.03),
+    "height-field centre of mass, 4 cm behind the edge": PipelineSettings(com_cell=0.005, seen_com_margin=0.04),
 }
 
 

@@ -243,6 +243,30 @@ def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
         CloudFitSettings(along_rays=True)
 
 
+def test_the_seen_centre_of_mass_of_a_knife_lies_near_its_handle():
+    """A knife lying flat, seen from above: a 2 cm high, 8 cm long handle and a 2 mm blade
+    12 cm long, both 2 cm wide. By hand, the volume's centre lies (8 * 2 * 4 + 12 * 0.2 * 14) /
+    (8 * 2 + 12 * 0.2) = 5.30 cm from the handle's end, 0.89 cm up; the completed cloud's hull
+    (which fills the wedge between the handle's top and the blade's tip) puts it further
+    towards the blade."""
+    import trimesh
+
+    from vmgrasp.perception.cloud_fit import completed_cloud
+    from vmgrasp.perception.seen_mass import seen_centre_of_mass
+
+    rng = np.random.default_rng(6)
+    handle = np.column_stack([rng.uniform(0.0, 0.08, 4000), rng.uniform(-0.01, 0.01, 4000), np.full(4000, 0.02)])
+    blade = np.column_stack([rng.uniform(0.08, 0.20, 6000), rng.uniform(-0.01, 0.01, 6000), np.full(6000, 0.002)])
+    seg = _seg(np.vstack([handle, blade]))
+    com = seen_centre_of_mass(seg, cell=0.005)
+    assert com[0] == pytest.approx(0.0530, abs=0.002)
+    assert com[1] == pytest.approx(0.0, abs=0.001)
+    up = (0.08 * 0.02 * 0.01 + 0.12 * 0.002 * 0.001) / (0.08 * 0.02 + 0.12 * 0.002)
+    assert com[2] == pytest.approx(up, abs=0.001)
+    hull = trimesh.convex.convex_hull(completed_cloud(seg))
+    assert hull.center_mass[0] > com[0] + 0.01  # the hull's centroid: a centimetre and more towards the blade
+
+
 def test_two_touching_objects_are_one_cluster_and_fit_as_one():
     a = object_from_template(Sphere(diameter=0.06, pose=Pose((0.0, -0.03, 0.03))))
     b = object_from_template(Sphere(diameter=0.06, pose=Pose((0.0, 0.03, 0.03))))

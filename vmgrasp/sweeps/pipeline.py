@@ -11,8 +11,9 @@ Nothing passes from the simulator's ground truth to the planner but what the cam
 4. **Fit** (vmgrasp.perception.cloud_fit): the template kind and sizes from the partial
    cloud.
 5. **Placement** (vmgrasp.sweeps.placement) on the *perceived* object: the convex hull of
-   the completed cloud, on the perceived table. Its clearance checks are the robot's own,
-   against what it believes is there.
+   the completed cloud, on the perceived table, and its centre of mass from a height field
+   of the cloud (vmgrasp.perception.seen_mass), kept ``seen_com_margin`` behind a table's
+   edge. Its clearance checks are the robot's own, against what it believes is there.
 6. **Plan** on the fitted template.
 7. **Reach** (vmgrasp.execution.reach) in the real world: the open hand carried from
    ``reach.distance`` away to the pre-grasp; a collision with the real object or table
@@ -50,6 +51,7 @@ from vmgrasp.perception.camera import DepthCamera
 from vmgrasp.perception.cloud_fit import CloudFit, CloudFitSettings, fit_cloud
 from vmgrasp.perception.noise import DepthNoise
 from vmgrasp.perception.scene import camera_scene
+from vmgrasp.perception.seen_mass import seen_centre_of_mass
 from vmgrasp.perception.segmentation import Segmentation, SegmentationSettings, segment
 from vmgrasp.plan_file import Plan
 from vmgrasp.planning import plan as make_plan
@@ -79,6 +81,13 @@ class PipelineSettings:
             at its real pose, placed against the real object, as the everyday-objects run
             does; the same poses, plan, reach and judge. Comparing the two measures what
             perception costs.
+        com_cell: [m] the perceived object's centre of mass (for a lying handle at a
+            table's edge) is a height field of the cloud in columns this wide
+            (vmgrasp.perception.seen_mass); 0: the centroid of the completed cloud's hull.
+        seen_com_margin: [m] how far behind a table's edge the perceived centre of mass
+            stays (the placement rule's ``com_margin`` for what the camera saw; the ground
+            truth keeps ``rules.com_margin``): one view misplaces a real object's centre of
+            mass by a centimetre or two (chosen in benchmarks/tune_pipeline.py).
     """
 
     camera: DepthCamera = field(default_factory=DepthCamera)
@@ -92,6 +101,8 @@ class PipelineSettings:
     protocol: str = "lift"
     friction: float = 1.0
     ground_truth: bool = False
+    com_cell: float = 0.005
+    seen_com_margin: float = 0.03
 
 
 @dataclass(frozen=True)
@@ -308,7 +319,9 @@ def run_trial_traced(
             hull_path = Path(tmp) / "seen.obj"
             trimesh.Trimesh(fit.hull_vertices, fit.hull_faces).export(hull_path)
             seen = RealObject(shape=MeshShape(pieces=(str(hull_path),)), friction=s.friction)
-            placement = place(fit.fit, seen, kind=kind, rules=s.rules, settings=s.plan)
+            com = seen_centre_of_mass(seg, s.com_cell) if s.com_cell > 0 else None
+            rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin)
+            placement = place(fit.fit, seen, kind=kind, rules=rules, settings=s.plan, com=com)
     lap("placement")
     if placement is not None:
         candidate = placement.candidate

@@ -496,6 +496,7 @@ def place(
     kind: str | None = None,
     rules: PlacementRules | None = None,
     settings: PlanSettings | None = None,
+    com: np.ndarray | None = None,
 ) -> Placement | None:
     """Choose the template and the approach for an object on a table (module docstring).
 
@@ -505,6 +506,8 @@ def place(
         kind: only this template kind.
         rules: the rule's numbers.
         settings: per grasp type, the pre-grasp fields and parameters to plan with.
+        com: [m] the object's centre of mass in the world (default: its collision hulls'
+            at uniform density; the pipeline passes what the camera's cloud says).
 
     Returns:
         The first placement that clears, or the one with the largest margin if none
@@ -514,7 +517,10 @@ def place(
     settings = settings or PlanSettings()
     points = object_points(real)
     surface = object_surface(real) if rules.pinch_band > 0 else None
-    com = object_com(real) if rules.lying_edge else None
+    if not rules.lying_edge:
+        com = None
+    elif com is None:
+        com = object_com(real)
     best: Placement | None = None
     tried = 0
     for candidate in graspable_candidates(fit, kind):
