@@ -212,14 +212,13 @@ def check_backend(
     if name == "threads":
         check_workers(workers)
         return
+    limit = MAX_WARP_WORKERS if name == "warp" else MAX_RAY_WORKERS
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= limit:
+        raise ParameterError(f"workers must be 1 to {limit} for the {name} backend, got {workers}")
     if name == "warp":
-        if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WARP_WORKERS:
-            raise ParameterError(f"workers must be 1 to {MAX_WARP_WORKERS} for the warp backend, got {workers}")
         if importlib.util.find_spec("mujoco_warp") is None:
             raise ParameterError("the warp backend needs mujoco-warp: pip install '.[gpu]' (or 'vmgrasp[gpu]')")
         return
-    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_RAY_WORKERS:
-        raise ParameterError(f"workers must be 1 to {MAX_RAY_WORKERS} for the ray backend, got {workers}")
     if address is not None and (not isinstance(address, str) or not address.strip()):
         raise ParameterError(f"--ray-address must be auto or HOST:PORT, got {address!r}")
     try:

@@ -155,6 +155,13 @@ class SweepLock:
             self._fh = None
 
 
+def _recorded(folder: Path, name: str, has_rows: bool, default: str) -> str | None:
+    """What the folder's file ``name`` records; ``default`` for a folder with trials and no
+    such file (written before it was recorded); None for a new folder."""
+    path = folder / name
+    return path.read_text().strip() if path.is_file() else (default if has_rows else None)
+
+
 PLANNER_FILE = "planner.txt"
 """The planner a results folder's trials were planned with (absent: "vmc", as before it was recorded)."""
 
@@ -165,12 +172,11 @@ def check_planner(folder: Path, planner: str, has_rows: bool) -> None:
     Raises:
         SweepError: the folder holds another planner's trials.
     """
-    path = folder / PLANNER_FILE
-    recorded = path.read_text().strip() if path.is_file() else ("vmc" if has_rows else None)
+    recorded = _recorded(folder, PLANNER_FILE, has_rows, "vmc")
     if recorded is not None and recorded != planner:
         raise SweepError(f"{folder} holds trials planned with {recorded}; use another --out for planner {planner}")
-    if not path.is_file():
-        write_text_atomic(path, planner + "\n")
+    if not (folder / PLANNER_FILE).is_file():
+        write_text_atomic(folder / PLANNER_FILE, planner + "\n")
 
 
 PHYSICS_FILE = "physics.txt"
@@ -190,9 +196,8 @@ def check_physics(folder: Path, physics: str, has_rows: bool) -> None:
     Raises:
         SweepError: the folder holds the other simulator's trials.
     """
-    path = folder / PHYSICS_FILE
-    recorded = path.read_text().strip() if path.is_file() else ("mujoco" if has_rows else None)
+    recorded = _recorded(folder, PHYSICS_FILE, has_rows, "mujoco")
     if recorded is not None and recorded != physics:
         raise SweepError(f"{folder} holds trials judged by {recorded}; use another --out for {physics}")
-    if physics != "mujoco" and not path.is_file():
-        write_text_atomic(path, physics + "\n")
+    if physics != "mujoco" and not (folder / PHYSICS_FILE).is_file():
+        write_text_atomic(folder / PHYSICS_FILE, physics + "\n")
