@@ -31,6 +31,11 @@ def _fit(**changes):
     return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **changes))
 
 
+def _field_fit(cell: float) -> PipelineSettings:
+    base = PipelineSettings()
+    return dataclasses.replace(base, fit=dataclasses.replace(base.fit, fit_surface="height_field", field_cell=cell))
+
+
 CANDIDATES = {
     # a cylinder's section: the circle through the seen wall, or the hull's section where the circle is wider
     # (run before the sphere rule existed: 12 / 54 against 16 / 54; hull_caps_circle adopted)
@@ -58,6 +63,12 @@ CANDIDATES = {
     "height-field centre of mass, 3 cm behind the edge (adopted)": PipelineSettings(com_cell=0.005,
                                                                                      seen_com_margin=0.03),
     "height-field centre of mass, 4 cm behind the edge": PipelineSettings(com_cell=0.005, seen_com_margin=0.04),
+    # then (stop 22): the templates first fitted to the cloud's height field instead of the completed cloud's
+    # convex hull (vmgrasp.perception.height_field: a lying handle stays apart from its head or bowl); 37, 37 and
+    # 32 of 90 against 36: a trial, not adopted
+    "height-field fit, 3 mm columns": _field_fit(0.003),
+    "height-field fit, 4 mm columns": _field_fit(0.004),
+    "height-field fit, 6 mm columns": _field_fit(0.006),
 }
 
 

@@ -30,12 +30,15 @@ def test_matched_closures_settle_within_ten_seconds(grasp):
     assert travel_done_at(plan, 0.9) < 5.0
 
 
-def test_joint_damping_sets_the_slow_end_of_the_closure():
+@pytest.mark.parametrize("kind, size, factor", [("cylinder", 0.05, 1.3), ("box", 0.02, 1.6)])
+def test_joint_damping_sets_the_slow_end_of_the_closure(kind, size, factor):
     # the virtual hand's joint damping against the weak pulls on the distal joints is what
     # made closures creep: five times the adopted damping (2e-4 N*m*s/rad; the earlier default
-    # was 1e-4) at least doubles the time to 90 % of the travel
-    template = vmgrasp.Cylinder(diameter=0.05)
-    params = grasps.get("medium_wrap").default_params()
+    # was 1e-4) delays the time to 90 % of the travel. Measured (benchmarks/closure_pace.py,
+    # stop 22): the 5 cm wrap 2.32 -> 3.24 s (its stiffer pull k0 0.2 leaves the damping
+    # less to do than the 2.3x it made before), the 2 cm pinch 2.17 -> 4.27 s
+    template = vmgrasp.Cylinder(diameter=size) if kind == "cylinder" else vmgrasp.FlatBox(thickness=size)
+    params = grasps.get("medium_wrap" if kind == "cylinder" else "lateral_pinch").default_params()
     fast = vmgrasp.plan(template, params=params)
     slow = vmgrasp.plan(template, params=params.replace(c_joint=5 * params.c_joint))
-    assert travel_done_at(slow, 0.9) > 2 * travel_done_at(fast, 0.9)
+    assert travel_done_at(slow, 0.9) > factor * travel_done_at(fast, 0.9)

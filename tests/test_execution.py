@@ -198,3 +198,26 @@ def test_a_simulation_that_warns_is_unstable_and_writes_no_log(plan_of, tmp_path
     assert bad.status == "unstable" and bad.reason.startswith("MuJoCo warned during the simulation: Nan, Inf or huge")
     assert good.success, good.reason
     assert not list(tmp_path.iterdir())
+
+
+def test_the_rest_floor_caps_the_squeeze():
+    from vmgrasp.planning.mechanisms.common import rest_length
+
+    surface, skin = 0.035, 0.0095  # a 7 cm cylinder, a distal skin radius
+    # 44.5 mm - 30 mm = 14.5 mm, under the floor 0.35 x 44.5 = 15.575 mm: the floor decides
+    assert rest_length(surface, skin, vmgrasp.Params(squeeze=0.03, rest_floor=0.35)) == pytest.approx(0.015575)
+    # at 0.3 the floor is 13.35 mm: the squeeze decides
+    assert rest_length(surface, skin, vmgrasp.Params(squeeze=0.03, rest_floor=0.3)) == pytest.approx(0.0145)
+
+
+def test_the_wrap_s_deeper_grip_carries_a_heavier_cylinder():
+    # measured (benchmarks/tuning/medium_wrap_grip.toml, payload ladder at friction 0.7): the
+    # held-out 6 cm wrap holds 1.5 kg with today's grip and drops 1.25 kg with the earlier one
+    # (squeeze 25 mm capped by the rest floor 0.5, settle 0.05 rad/s)
+    template = vmgrasp.Cylinder(diameter=0.06)
+    density = 1.25 / (np.pi * template.radius**2 * template.height)
+    obj = object_from_template(template, density=density, friction=0.7)
+    today = evaluate(vmgrasp.plan(template), obj)
+    earlier = evaluate(vmgrasp.plan(template, overrides=dict(squeeze=0.025, rest_floor=0.5, settle_speed=0.05)), obj)
+    assert today.success, today.reason
+    assert not earlier.success and "rose" in earlier.reason

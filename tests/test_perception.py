@@ -267,6 +267,53 @@ def test_the_seen_centre_of_mass_of_a_knife_lies_near_its_handle():
     assert hull.center_mass[0] > com[0] + 0.01  # the hull's centroid: a centimetre and more towards the blade
 
 
+def test_the_height_field_of_a_seen_box_is_its_volume():
+    """The top of a 4 x 3 x 2 cm box seen from above: its columns make a closed surface of
+    4 x 3 x 2 = 24 cm^3 (the 4 mm cells align with the box's corners here) centred 1 cm up."""
+    from vmgrasp.perception.height_field import height_field
+
+    rng = np.random.default_rng(8)
+    top = np.column_stack([rng.uniform(0.0, 0.04, 6000), rng.uniform(0.0, 0.03, 6000), np.full(6000, 0.02)])
+    field = height_field(_seg(np.clip(top, 0.0, [0.0399, 0.0299, 1.0])), 0.005)
+    mesh = field.mesh()
+    assert mesh.is_watertight
+    assert mesh.volume == pytest.approx(0.04 * 0.03 * 0.02, rel=1e-6)
+    np.testing.assert_allclose(field.centre_of_mass(), [0.02, 0.015, 0.01], atol=1e-6)
+    with pytest.raises(ValueError, match="positive cell"):
+        height_field(_seg(top), 0.0)
+
+
+def test_a_lying_spoon_s_height_field_keeps_its_handle():
+    """A spoon lying on the table: a 1.6 cm rod 10 cm long (its handle, along x from 0) and a
+    half-ellipsoid bowl 6 x 4.4 x 2 cm beyond it, seen from three sides. The convex hull of
+    the points and their shadows fills the wedge between them and fits a box; the height
+    field keeps the handle a ridge, and the cylinder found is the handle (by hand: 10 cm long,
+    centred at x = 5 cm, along x; its diameter biased up by the unseen underside, measured
+    2.0-2.1 cm)."""
+    rng = np.random.default_rng(7)
+    r, length = 0.008, 0.10
+    theta, x = rng.uniform(0, 2 * np.pi, 15000), rng.uniform(0, length, 15000)
+    rod = np.column_stack([x, r * np.cos(theta), r + r * np.sin(theta)])
+    n_rod = np.column_stack([np.zeros_like(x), np.cos(theta), np.sin(theta)])
+    v = rng.normal(size=(20000, 3))
+    v = v[v[:, 2] > 0] / np.linalg.norm(v[v[:, 2] > 0], axis=1, keepdims=True)
+    semi = np.array([0.03, 0.022, 0.02])
+    bowl, n_bowl = v * semi + [length + 0.03, 0.0, 0.0], v / semi
+    for camera in (CAMERA, (0.0, -0.5, 0.5), (0.4, 0.3, 0.5)):
+        pts = np.vstack([_seen(rod, n_rod, camera), _seen(bowl, n_bowl, camera)])
+        seg = _seg(pts + rng.normal(0.0, 0.001, pts.shape))
+        hull = fit_cloud(seg, viewpoint=camera).fit.best
+        field = fit_cloud(seg, settings=CloudFitSettings(fit_surface="height_field"), viewpoint=camera).fit.best
+        assert hull.kind == "box"
+        assert field.kind == "cylinder"
+        assert abs(field.pose.rotation[:, 2] @ [1.0, 0.0, 0.0]) > 0.99
+        assert field.pose.position[0] == pytest.approx(0.05, abs=0.01)
+        assert field.sizes["height"] == pytest.approx(0.10, abs=0.015)
+        assert 0.015 <= field.sizes["diameter"] <= 0.022
+    with pytest.raises(TemplateError, match="fit_surface must be one of hull, height_field, got 'mesh'"):
+        CloudFitSettings(fit_surface="mesh")
+
+
 def test_two_touching_objects_are_one_cluster_and_fit_as_one():
     a = object_from_template(Sphere(diameter=0.06, pose=Pose((0.0, -0.03, 0.03))))
     b = object_from_template(Sphere(diameter=0.06, pose=Pose((0.0, 0.03, 0.03))))

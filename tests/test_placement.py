@@ -108,12 +108,13 @@ def test_a_malformed_table_edge_is_refused(bad):
 def test_the_objects_friction_governs_its_contacts_with_the_hand(plan_of):
     # the hand's skin is 1.0 and its pads 1.2: without the object's contact priority MuJoCo
     # would take the larger coefficient and an object friction of 0.3 would not be felt.
-    # Measured: the matched 5 cm cylinder at 1 kg is held at friction 1.0 and slips at 0.3
-    # (with the faster closures' firmer wrap; before them 0.6 kg separated the two).
+    # Measured: the matched 5 cm cylinder at 1.25 kg is held at friction 1.0 and slips at 0.3
+    # (with the wrap's deeper grip, stop 22, 1 kg is held at 0.3 too; with the faster closures
+    # before it 1 kg, before them 0.6 kg separated the two).
     plan = plan_of("cylinder", 0.05)
     volume = math.pi * 0.025**2 * plan.template.height
-    held = evaluate(plan, object_from_template(plan.template, density=1.0 / volume, friction=1.0))
-    slips = evaluate(plan, object_from_template(plan.template, density=1.0 / volume, friction=0.3))
+    held = evaluate(plan, object_from_template(plan.template, density=1.25 / volume, friction=1.0))
+    slips = evaluate(plan, object_from_template(plan.template, density=1.25 / volume, friction=0.3))
     assert held.success, held.reason
     assert not slips.success and slips.status == "failure"
 

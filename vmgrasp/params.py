@@ -39,6 +39,10 @@ class Params:
     d: float = _p(0.01, "m", "distance where the exponential damping falls to 20 %", lo=1e-5)
     gamma: float = _p(1.05, "-", "inflation of the virtual object where damping starts", lo=1.0, hi=2.0)
     squeeze: float = _p(0.004, "m", "depth of the planned skin inside the template surface (grip force)", hi=0.04)
+    rest_floor: float = _p(
+        0.5, "-", "a repelled point's rest length is at least this fraction of surface + skin radius "
+        "(caps the squeeze on thin templates)", lo=0.05, hi=1.0
+    )
     pull_depth: float = _p(
         0.005, "m", "terminals sit this far below the repelled points' rest, so the pull persists", hi=0.03
     )

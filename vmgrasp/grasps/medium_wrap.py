@@ -37,16 +37,23 @@ ENTRY = GraspType(
     mechanism="vmgrasp.planning.mechanisms.medium_wrap:MediumWrap",
     pregrasp=MediumWrapPregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01),
-    project_params=dict(squeeze=0.025, k0=0.2, c_joint=4e-5, settle_speed=0.05),
+    project_params=dict(squeeze=0.03, rest_floor=0.35, k0=0.2, c_joint=4e-5, settle_speed=0.1),
     project_sources={
         "k0": "closure pace (benchmarks/tuning/medium_wrap_pace.toml, 42 held-out cases): 38/42 held in 5.6 s "
         "mean simulated closure against 37/42 in 15.9 s with the paper's 0.05 N/m and the earlier c_joint 1e-4, "
         "settle_speed 0.02; k0 0.15 / 0.3 held 38/42 in 5.9 / 6.4 s",
         "c_joint": "with k0 (same held-out search): the virtual hand's joint damping made the slow end of the closure",
-        "settle_speed": "with k0 (same held-out search)",
-        "squeeze": "held-out 4 and 6 cm templates (benchmarks/tuning/medium_wrap_squeeze.toml): 29/30 held at "
-        "20-30 mm against 28/30 at 15 mm; at friction 0.7 the matched 5 / 7 cm wraps hold 0.8 / 0.6 kg against "
-        "0.45 / under 0.45 kg at 15 mm (earlier: 4-15 mm tried on the matched objects; 4 mm only cages)",
+        "settle_speed": "with squeeze and rest_floor (benchmarks/tuning/medium_wrap_grip.toml and the objects' "
+        "tuning subset): the deeper grip settles slower (6.2 s mean against 5.6 s at 0.05 rad/s), 0.1 rad/s brings "
+        "it to 5.1 s; k0 and c_joint's pace search (medium_wrap_pace.toml) chose 0.05 with them",
+        "squeeze": "grip search (benchmarks/tuning/medium_wrap_grip.toml, 42 held-out cases; the objects' tuning "
+        "subset, benchmarks/tuning/objects/placement.toml): 30 mm with rest_floor 0.35 and settle_speed 0.1 held "
+        "38/42 (as 25 mm, 0.5, 0.05 did) and 11/20 objects, 46/100 trials against 10/20, 43/100; at friction 0.7 "
+        "the held-out 4 / 6 cm wraps hold 1.25 / 1.5 kg against 1.5 / 1.0 kg (benchmarks/payload.py's ladder); "
+        "earlier 25 mm (medium_wrap_squeeze.toml), 15 mm, 4 mm only caged",
+        "rest_floor": "with squeeze (same searches): at 0.5 the floor capped a 7 cm template's squeeze at 22 mm, so "
+        "deeper squeezes changed nothing; 0.3 held 2 kg on the 7 cm but 9/20 objects, 42/100 trials; 0.4 lost a "
+        "held-out case",
     },
     sweep=SweepConfig(
         shaping_size="diameter",

@@ -64,6 +64,7 @@ import numpy as np
 from vmgrasp.errors import TemplateError
 from vmgrasp.objects import TemplateCandidate, TemplateFit, fit_template
 from vmgrasp.objects.fit import make_candidate
+from vmgrasp.perception.height_field import height_field
 from vmgrasp.perception.segmentation import Segmentation, SegmentationError
 
 
@@ -93,6 +94,10 @@ class CloudFitSettings:
             module docstring; empty: none).
         ray_shell: [m] the along-ray refit uses the points within this of the surface along
             their rays (about twice the depth noise; chosen in benchmarks/tune_pipeline.py).
+        fit_surface: what the templates are first fitted to (step 1): "hull", the convex
+            hull of the points and their shadows, or "height_field", the columns of
+            vmgrasp.perception.height_field (which keep a lying handle apart from its head).
+        field_cell: [m] the height field's column side.
     """
 
     upright_angle: float = 30.0
@@ -107,11 +112,22 @@ class CloudFitSettings:
     sphere_rms: float = 0.002
     along_rays: tuple[str, ...] = ("cylinder", "sphere")
     ray_shell: float = 0.003
+    fit_surface: str = "hull"
+    field_cell: float = 0.004
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
         if not isinstance(self.along_rays, tuple) or any(k not in kinds for k in self.along_rays):
             raise TemplateError(f"cloud fit along_rays must be a tuple of {', '.join(kinds)}, got {self.along_rays!r}")
+        if self.fit_surface not in FIT_SURFACES:
+            surfaces = ", ".join(FIT_SURFACES)
+            raise TemplateError(f"cloud fit fit_surface must be one of {surfaces}, got {self.fit_surface!r}")
+        if not self.field_cell > 0:
+            raise TemplateError(f"cloud fit field_cell must be positive, got {self.field_cell!r} m")
+
+
+FIT_SURFACES = ("hull", "height_field")
+"""What a partial cloud's templates are first fitted to (CloudFitSettings.fit_surface)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -170,7 +186,8 @@ def fit_cloud(
         raise SegmentationError(f"the object has {len(pts)} points, too few to fit a template")
     completed = completed_cloud(seg)
     hull = trimesh.convex.convex_hull(completed)
-    fit = fit_template(hull, kind=kind)
+    surface = hull if s.fit_surface == "hull" else height_field(seg, s.field_cell).mesh()
+    fit = fit_template(surface, kind=kind)
     view = None if viewpoint is None else np.asarray(viewpoint, dtype=float)
     refined = [_refined(c, pts, completed, seg, s, view if c.kind in s.along_rays else None) for c in fit.candidates]
     if kind is None and s.sphere_rms > 0:

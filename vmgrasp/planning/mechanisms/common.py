@@ -80,15 +80,11 @@ def stiffness_for(params: Params, finger: str, phalanx: str) -> float:
     return stiffness_ij(params, FINGER_INDEX[finger], PHALANX_INDEX[phalanx])
 
 
-MIN_REST_FRACTION = 0.5
-"""The rest length never drops below this fraction of surface + skin radius: on thin
-templates the squeeze is capped so that no point is asked to cross the core."""
-
-
 def rest_length(surface: float, skin: float, params: Params) -> float:
     """Rest length [m] of a repelled point: its skin rests ``squeeze`` inside the surface
-    (capped: at least MIN_REST_FRACTION of surface + skin)."""
-    return max(surface + skin - params.squeeze, MIN_REST_FRACTION * (surface + skin))
+    (capped at ``params.rest_floor`` of surface + skin: on thin templates no point is asked
+    to cross the core)."""
+    return max(surface + skin - params.squeeze, params.rest_floor * (surface + skin))
 
 
 def terminal_distance(surface: float, skin: float, params: Params) -> float:
