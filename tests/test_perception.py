@@ -312,6 +312,10 @@ def test_a_lying_spoon_s_height_field_keeps_its_handle():
         assert 0.015 <= field.sizes["diameter"] <= 0.022
     with pytest.raises(TemplateError, match="fit_surface must be one of hull, height_field, got 'mesh'"):
         CloudFitSettings(fit_surface="mesh")
+    flat = np.column_stack([rng.uniform(0, 0.1, 500), rng.uniform(0, 0.1, 500), np.full(500, -0.001)])
+    below = _seg(np.vstack([flat, flat + [0.0, 0.0, 0.0005]]))  # every point under the table plane
+    with pytest.raises(TemplateError, match="no height field to fit: a height field needs points above the table"):
+        fit_cloud(below, settings=CloudFitSettings(fit_surface="height_field"))
 
 
 def test_two_touching_objects_are_one_cluster_and_fit_as_one():

@@ -186,7 +186,13 @@ def fit_cloud(
         raise SegmentationError(f"the object has {len(pts)} points, too few to fit a template")
     completed = completed_cloud(seg)
     hull = trimesh.convex.convex_hull(completed)
-    surface = hull if s.fit_surface == "hull" else height_field(seg, s.field_cell).mesh()
+    if s.fit_surface == "hull":
+        surface = hull
+    else:
+        try:
+            surface = height_field(seg, s.field_cell).mesh()
+        except ValueError as exc:  # every point on or below the table plane
+            raise TemplateError(f"the cloud has no height field to fit: {exc}") from None
     fit = fit_template(surface, kind=kind)
     view = None if viewpoint is None else np.asarray(viewpoint, dtype=float)
     refined = [_refined(c, pts, completed, seg, s, view if c.kind in s.along_rays else None) for c in fit.candidates]
