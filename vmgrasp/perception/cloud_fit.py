@@ -67,6 +67,9 @@ from vmgrasp.objects.fit import make_candidate
 from vmgrasp.perception.height_field import height_field
 from vmgrasp.perception.segmentation import Segmentation, SegmentationError
 
+FIT_SURFACES = ("hull", "height_field")
+"""What a partial cloud's templates are first fitted to (CloudFitSettings.fit_surface)."""
+
 
 @dataclass(frozen=True)
 class CloudFitSettings:
@@ -124,10 +127,6 @@ class CloudFitSettings:
             raise TemplateError(f"cloud fit fit_surface must be one of {surfaces}, got {self.fit_surface!r}")
         if not self.field_cell > 0:
             raise TemplateError(f"cloud fit field_cell must be positive, got {self.field_cell!r} m")
-
-
-FIT_SURFACES = ("hull", "height_field")
-"""What a partial cloud's templates are first fitted to (CloudFitSettings.fit_surface)."""
 
 
 @dataclass(frozen=True, eq=False)

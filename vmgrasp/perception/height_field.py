@@ -9,7 +9,7 @@ where the hull fills the wedge between them. The templates of a partial cloud ca
 to its surface (``CloudFitSettings.fit_surface = "height_field"``, vmgrasp.perception.cloud_fit;
 compared on the pipeline's tuning objects in benchmarks/tune_pipeline.py). The perceived
 centre of mass (vmgrasp.perception.seen_mass) bins the same columns but places each at the
-mean of its points' feet, as it was chosen.
+mean of its points' feet (:func:`binned_feet`), as it was chosen.
 """
 
 from __future__ import annotations
@@ -91,6 +91,25 @@ def _corner(i: np.ndarray, j: np.ndarray, z: np.ndarray) -> np.ndarray:
     return np.column_stack([np.asarray(i, float), np.asarray(j, float), np.asarray(z, float)])
 
 
+def binned_feet(seg: Segmentation, cell: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The object's points dropped onto the table plane and binned into square columns.
+
+    Returns:
+        feet (N, 3) [m, world] on the table plane, heights (N,) [m] above it (at least 0),
+        the plane's grid axes u and v (unit, ``v = normal x u``), and each point's column
+        (N, 2), integer cell indices along u and v from the plane's origin.
+    """
+    pts = np.asarray(seg.object_points, dtype=float)
+    normal = np.asarray(seg.normal, dtype=float)
+    height = np.maximum(seg.height(pts), 0.0)
+    foot = pts - height[:, None] * normal[None, :]
+    u = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(normal, u)
+    keys = np.floor(np.column_stack([foot @ u, foot @ v]) / cell).astype(np.int64)
+    return foot, height, u, v, keys
+
+
 def height_field(seg: Segmentation, cell: float, *, close: bool = True) -> HeightField:
     """The segmented object's height field (module docstring).
 
@@ -103,27 +122,20 @@ def height_field(seg: Segmentation, cell: float, *, close: bool = True) -> Heigh
     Raises:
         ValueError: no points above the table, or a non-positive cell.
     """
-    pts = np.asarray(seg.object_points, dtype=float)
-    if len(pts) == 0 or not cell > 0:
+    if len(seg.object_points) == 0 or not cell > 0:
         raise ValueError("a height field needs points and a positive cell")
-    normal = np.asarray(seg.normal, dtype=float)
-    height = np.maximum(seg.height(pts), 0.0)
-    foot = pts - height[:, None] * normal[None, :]  # on the table plane
-    u = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
-    u /= np.linalg.norm(u)
-    v = np.cross(normal, u)
-    uv = np.column_stack([foot @ u, foot @ v])
-    lo = np.floor(uv.min(axis=0) / cell) * cell
-    keys = np.floor((uv - lo) / cell).astype(np.int64)
-    shape = tuple(int(n) for n in keys.max(axis=0) + 1)
-    top = np.zeros(shape)
+    foot, height, u, v, keys = binned_feet(seg, cell)
+    first = keys.min(axis=0)
+    keys = keys - first
+    top = np.zeros(tuple(int(n) for n in keys.max(axis=0) + 1))
     np.maximum.at(top, (keys[:, 0], keys[:, 1]), height)
     if not (top > 0).any():
         raise ValueError("a height field needs points above the table")
     if close:
         top = _closed(top)
+    lo = first * cell  # the grid's corner, in (u, v) on the plane
     origin = foot[0] - (foot[0] @ u - lo[0]) * u - (foot[0] @ v - lo[1]) * v
-    return HeightField(origin, u, v, normal, float(cell), top)
+    return HeightField(origin, u, v, np.asarray(seg.normal, dtype=float), float(cell), top)
 
 
 def _closed(top: np.ndarray) -> np.ndarray:

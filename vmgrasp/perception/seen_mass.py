@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from vmgrasp.perception.height_field import binned_feet
 from vmgrasp.perception.segmentation import Segmentation
 
 CELL = 0.005
@@ -32,15 +33,9 @@ def seen_centre_of_mass(seg: Segmentation, cell: float = CELL) -> np.ndarray:
     Raises:
         ValueError: no points, or a non-positive cell.
     """
-    pts = np.asarray(seg.object_points, dtype=float)
-    if len(pts) == 0 or not cell > 0:
+    if len(seg.object_points) == 0 or not cell > 0:
         raise ValueError("a centre of mass needs points and a positive cell")
-    height = np.maximum(seg.height(pts), 0.0)
-    foot = pts - height[:, None] * seg.normal[None, :]  # on the table plane
-    u = np.cross(seg.normal, [1.0, 0.0, 0.0] if abs(seg.normal[0]) < 0.9 else [0.0, 1.0, 0.0])
-    u /= np.linalg.norm(u)
-    v = np.cross(seg.normal, u)
-    keys = np.floor(np.column_stack([foot @ u, foot @ v]) / cell).astype(np.int64)
+    foot, height, _, _, keys = binned_feet(seg, cell)
     _, column, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
     column = column.reshape(-1)
     top = np.zeros(len(counts))
