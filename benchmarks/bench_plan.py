@@ -42,7 +42,7 @@ def main(repeats: int = 5) -> None:
         floor = statistics.median(floors)
         name = f"{template.kind} {template.sizes}"[:21]
         print(
-            f"{name:<22}{compute:>10.3f}{plans[0].diagnostics.closure_time / compute:>16.1f}"
+            f"{name:<22}{compute:>10.3f}{steps * plans[0].params.timestep / compute:>16.1f}"
             f"{step_time / steps * 1e6:>10.1f}{floor / steps * 1e6:>15.1f}{step_time / floor:>8.2f}"
         )
 

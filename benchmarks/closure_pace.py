@@ -1,11 +1,14 @@
-"""Where does a closure's time go? The simulated closure time of each grasp type's matched
-middle template, and what each element of the mechanism does to it.
+"""Where does a closure's time go? The closure time of each grasp type's matched middle
+template, and what each element of the mechanism does to it.
 
 For each grasp type (5 cm cylinder, 7 cm sphere, 2 cm box) the plan is made with the
 current defaults, with the defaults the project had before the closures were made faster
 (EARLIER), and with the current defaults with one element changed at a time (ABLATIONS).
-Each row gives the simulated closure time (until the settle rule fires), the times at which
-50 / 90 / 99 % of the joints' total travel is done, and the plan's compute time.
+Each row gives the plan's duration (the closure the hand runs), the simulated time of the
+planning simulation (until the settle rule fires; it differs from the plan's duration where
+Params.pace_floor paced the slow stretches and Params.final_hold appended a hold of the
+final posture), the plan times at which 50 / 90 / 99 % of the joints' total travel is
+done, and the plan's compute time.
 
     python benchmarks/closure_pace.py
 
@@ -25,7 +28,7 @@ from vmgrasp.errors import VmgraspError
 
 EARLIER = {
     "medium_wrap": {"c_joint": 1e-4, "settle_speed": 0.02, "k0": 0.05},
-    "power_sphere": {"c_joint": 1e-4, "settle_speed": 0.02, "c0": 0.15},
+    "power_sphere": {"c_joint": 1e-4, "settle_speed": 0.02, "c0": 0.15, "pace_floor": 0.0, "final_hold": 0.0},
     "lateral_pinch": {"c_joint": 1e-4, "settle_speed": 0.02, "k0": 0.1},
 }
 """Per grasp type, the Params the project used before the pace search
@@ -42,6 +45,9 @@ ABLATIONS = {
     "squeeze / 2": lambda p: {"squeeze": p.squeeze / 2},
     "settle speed x 2": lambda p: {"settle_speed": 2 * p.settle_speed},
     "settle speed / 2": lambda p: {"settle_speed": p.settle_speed / 2},
+    "not paced, no final hold (pace_floor 0, final_hold 0)": lambda p: {"pace_floor": 0.0, "final_hold": 0.0},
+    "paced at 1 rad/s, no final hold": lambda p: {"pace_floor": 1.0, "final_hold": 0.0},
+    "paced at 1 rad/s, final posture held 2 s": lambda p: {"pace_floor": 1.0, "final_hold": 2.0},
 }
 OUT = Path(__file__).parent / "results" / "closure_pace.md"
 
@@ -59,20 +65,24 @@ def row(label: str, template, grasp: str, params) -> str:
     try:
         plan = vmgrasp.plan(template, grasp=grasp, params=params)
     except VmgraspError as exc:
-        return f"| {label} | no plan: {str(exc).splitlines()[0]} | | | | |"
+        return f"| {label} | no plan: {str(exc).splitlines()[0]} | | | | | |"
     wall = time.perf_counter() - start
     total, p50, p90, p99 = pace(plan)
-    return f"| {label} | {total:.2f} | {p50:.2f} | {p90:.2f} | {p99:.2f} | {wall:.2f} |"
+    simulated = plan.diagnostics.steps * plan.params.timestep
+    return f"| {label} | {total:.2f} | {simulated:.2f} | {p50:.2f} | {p90:.2f} | {p99:.2f} | {wall:.2f} |"
 
 
 def main() -> None:
     start = time.perf_counter()
     lines = [
-        "# Closure pace: where the simulated time goes",
+        "# Closure pace: where the time goes",
         "",
-        "`python benchmarks/closure_pace.py`. Simulated seconds until the settle rule fires (every joint",
-        "slower than settle_speed for settle_window), and until 50 / 90 / 99 % of the joints' total",
-        "travel is done; compute: wall time of the whole plan on this machine (one run, not a median).",
+        "`python benchmarks/closure_pace.py`. Plan: the duration of the plan the hand runs; simulated: the",
+        "planning simulation's seconds until the settle rule fires (every joint slower than settle_speed for",
+        "settle_window), longer than the plan where Params.pace_floor ran its slow stretches at that speed",
+        "(the plan then ends with its final posture held for Params.final_hold);",
+        "50 / 90 / 99 %: plan time at which that share of the joints' total travel is done; compute: wall",
+        "time of the whole plan on this machine (one run, not a median).",
         "",
     ]
     for entry in grasps.entries():
@@ -82,7 +92,8 @@ def main() -> None:
         vmgrasp.plan(template, grasp=entry.name)  # warm-up: the first plan loads the compiled callback
         sizes = ", ".join(f"{k} {v * 100:g} cm" for k, v in template.sizes.items())
         lines += [f"## {entry.name}: {template.kind}, {sizes}", "",
-                  "| parameters | closure [s] | 50 % | 90 % | 99 % | compute [s] |", "|---|---|---|---|---|---|",
+                  "| parameters | plan [s] | simulated [s] | 50 % | 90 % | 99 % | compute [s] |",
+                  "|---|---|---|---|---|---|---|",
                   row("current defaults", template, entry.name, current),
                   row("earlier defaults (before the pace search)", template, entry.name, earlier)]  # fmt: skip
         lines += [row(label, template, entry.name, current.replace(**change(current)))

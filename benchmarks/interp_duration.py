@@ -1,10 +1,11 @@
 """Does the straight-closing ablation owe its robustness to its slowness?
 
 The ablation (planner "interp") reaches the VMC plan's final posture over the VMC plan's
-whole duration (14-24 s), so its fingers approach the object slowly. Here the same straight
-path is also run over a short time (SHORT seconds, then the final posture is held until the
-VMC plan's end), and the three are judged on the nine matched templates at fixed pose
-offsets along every pose axis of the sweeps (OFFSETS_CM / OFFSETS_DEG), under lift.
+whole duration (3-6 s today; 14-24 s before the pace search), so its fingers approach the
+object slowly. Here the same straight path is also run over a short time (SHORT seconds,
+then the final posture is held until the VMC plan's end), and the three are judged on the
+nine matched templates at fixed pose offsets along every pose axis of the sweeps
+(OFFSETS_CM / OFFSETS_DEG), under lift.
 
     python benchmarks/interp_duration.py [--workers 2]
 

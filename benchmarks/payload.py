@@ -1,6 +1,11 @@
 """Payload: the heaviest matched object each grasp holds under the lift protocol.
 
 Run: python benchmarks/payload.py [--nthread 2] [--out benchmarks/results/payload.md] [--no-write]
+     [--held-out] [--param NAME=VALUE ...]
+
+``--held-out`` runs the ladder on template sizes no reported sweep uses (HELD_OUT), for
+choosing a planner change on; ``--param`` overrides parameters of every plan (as the CLI's
+``--param``), to compare a candidate with the defaults.
 
 For each matched template (medium wrap: cylinders 5 and 7 cm; power sphere: sphere 7 cm;
 lateral pinch: flat box 2 x 6 x 10 cm) the script plans once with the defaults and
@@ -51,6 +56,14 @@ TEMPLATES = (
     ("power sphere", "sphere d = 7 cm", vmgrasp.Sphere(diameter=0.07)),
     ("lateral pinch", "box 2 x 6 x 10 cm", vmgrasp.FlatBox(thickness=0.02)),
 )
+HELD_OUT = (
+    ("medium wrap", "cylinder d = 4 cm", vmgrasp.Cylinder(diameter=0.04)),
+    ("medium wrap", "cylinder d = 6 cm", vmgrasp.Cylinder(diameter=0.06)),
+    ("power sphere", "sphere d = 6 cm", vmgrasp.Sphere(diameter=0.06)),
+    ("power sphere", "sphere d = 8 cm", vmgrasp.Sphere(diameter=0.08)),
+)
+"""Held-out templates: shaping sizes none of the reported sweeps uses (3 / 5 / 7 cm
+cylinders, 5 / 7 / 9 cm spheres)."""
 MASSES = (0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0)
 """[kg] the mass ladder."""
 FRICTIONS = (0.5, 0.7, 1.0)
@@ -223,12 +236,12 @@ def servo_limits() -> str:
     return "\n".join(lines) + "\n"
 
 
-def run(nthread: int) -> tuple[list[Row], dict[str, float]]:
+def run(nthread: int, templates=TEMPLATES, overrides=None) -> tuple[list[Row], dict[str, float]]:
     rows: list[Row] = []
     timings: dict[str, float] = {}
-    for grasp, label, template in TEMPLATES:
+    for grasp, label, template in templates:
         start = time.perf_counter()
-        plan = vmgrasp.plan(template)
+        plan = vmgrasp.plan(template, overrides=overrides)
         vol = volume(plan.template)
         objects = {
             (mu, m): object_from_template(plan.template, density=m / vol, friction=mu)
@@ -306,10 +319,13 @@ def main() -> None:
     parser.add_argument("--nthread", type=int, default=2, help="rollout threads")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="markdown report")
     parser.add_argument("--no-write", action="store_true", help="print only")
+    parser.add_argument("--held-out", action="store_true", help="the held-out template sizes (HELD_OUT)")
+    parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="override a parameter")
     args = parser.parse_args()
+    overrides = {k: float(v) for k, v in (item.split("=", 1) for item in args.param)}
     command = shlex.join(["python", "benchmarks/payload.py", *sys.argv[1:]])
     start = time.perf_counter()
-    rows, timings = run(args.nthread)
+    rows, timings = run(args.nthread, HELD_OUT if args.held_out else TEMPLATES, overrides)
     wall = time.perf_counter() - start
     text = report(rows, timings, wall, command)
     print(text)

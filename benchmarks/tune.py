@@ -49,7 +49,8 @@ RESULTS = Path(__file__).resolve().parent / "results" / "tuning"
 COLUMNS = ("candidate", "trial_id", "status", "success", "reason", "config")
 """Columns of results.csv."""
 CLOSURE_COLUMNS = ("candidate", "template_size", "closure_time", "config")
-"""Columns of closures.csv: the simulated closure time [s] of each candidate's plan per template."""
+"""Columns of closures.csv: the closure time [s] of each candidate's plan per template (the plan's
+duration: the simulated time, paced where the candidate sets Params.pace_floor)."""
 SIZE_TOLERANCE = 1e-9
 """Template sizes closer than this [m] are the same size."""
 
@@ -246,8 +247,8 @@ def run_candidate(
     closures: dict[tuple[str, float], float] | None = None,
 ) -> int:
     """Run a candidate's unfinished trials, one template at a time, appending each
-    template's rows to the results table and to ``done``, and each plan's simulated
-    closure time to closures.csv beside it (and to ``closures``, by candidate and size).
+    template's rows to the results table and to ``done``, and each plan's closure
+    time (its duration) to closures.csv beside it (and to ``closures``, by candidate and size).
 
     Returns:
         How many trials were run.
@@ -294,7 +295,7 @@ def scores_markdown(
     closures: Mapping[tuple[str, float], float] | None = None,
 ) -> str:
     """The scores table: per candidate held / total, the invalid starts, the mean and
-    longest simulated closure time of its plans (where recorded), the recorded note."""
+    longest closure time (the plans' durations) (where recorded), the recorded note."""
     total = len(search.trials)
     lines = [f"# Held-out search {search.name}: {search.grasp}, protocol {search.protocol}, seed {search.seed}", ""]
     if search.description:

@@ -18,6 +18,7 @@ def plan_summary(plan: Plan) -> dict[str, Any]:
         "template": plan.template.to_dict(),
         "settled": d.settled,
         "closure_time_s": round(d.closure_time, 3),
+        "simulated_time_s": round(d.steps * plan.params.timestep, 3),
         "compute_time_s": round(d.compute_time, 3),
         "samples": len(plan.times),
         "final_gap_mm": {k.removeprefix("rh_att_"): round(v * 1000, 2) for k, v in d.final_gap.items()},
@@ -27,6 +28,14 @@ def plan_summary(plan: Plan) -> dict[str, Any]:
     }
 
 
+def _pace_note(summary: dict[str, Any]) -> str:
+    """How the closure's duration relates to the planning simulation's time."""
+    simulated = summary["simulated_time_s"]
+    if simulated <= 0 or abs(simulated - summary["closure_time_s"]) < 1e-3:
+        return " simulated"
+    return f" ({simulated:.2f} s simulated)"
+
+
 def render_summary(summary: dict[str, Any]) -> str:
     """Plain-text rendering of :func:`plan_summary`."""
     t = summary["template"]
@@ -34,7 +43,8 @@ def render_summary(summary: dict[str, Any]) -> str:
     lines = [
         f"grasp: {summary['grasp']} on {t['kind']} ({sizes})"
         + ("" if summary.get("planner", "vmc") == "vmc" else f", planner {summary['planner']}"),
-        f"closure: {summary['closure_time_s']:.2f} s simulated"
+        f"closure: {summary['closure_time_s']:.2f} s"
+        + _pace_note(summary)
         + ("" if summary["settled"] else " (time limit reached before settling)")
         + f", computed in {summary['compute_time_s']:.2f} s, {summary['samples']} samples",
         "final gap to the surface per attracted point [mm] (negative: planned squeeze):",

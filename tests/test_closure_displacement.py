@@ -26,13 +26,13 @@ def test_supported_cylinder_stays_in_place_and_the_fingers_arrive_together(plan_
 
 
 def test_the_support_holds_the_sphere_against_the_early_thumb(plan_of):
-    # measured over the first 3 s of the closure: the thumb touches at 0.47 s, the other
-    # fingers not before 4.6 s; supported 0.02 cm at 2 s, free 5.7 cm (the thumb pushes the
-    # sphere out of the hand)
+    # measured over the first 3 s of the closure (stop 23, the plan paced at 1 rad/s): the thumb
+    # touches at 0.39 s, the other fingers not before 1.75 s (unpaced: 2.5 s); supported 0.15 cm
+    # at 2 s and 0.29 cm at most, free 3.3 cm (the thumb pushes the sphere out of the hand)
     plan = plan_of("sphere", 0.07)
     supported = closure_motion(plan, supported=True, duration=3.0)
     free = closure_motion(plan, supported=False, duration=3.0)
     first = supported.first_contact
-    assert first["th"] < 1.0 and all(first.get(f, np.inf) > 2.0 for f in ("ff", "mf", "rf", "lf"))
+    assert first["th"] < 1.0 and all(first.get(f, np.inf) > 1.5 for f in ("ff", "mf", "rf", "lf"))
     assert supported.displacement.max() < 0.005
     assert free.displacement_at(2.0) > supported.displacement_at(2.0) + 0.02

@@ -1,6 +1,6 @@
-"""The closure's pace: simulated time of the matched closures, and the element that sets it.
+"""The closure's pace: the duration of the matched closures' plans, and the element that sets it.
 
-These are properties of the plans (simulated seconds), not wall-clock timings.
+These are properties of the plans (plan and simulated seconds), not wall-clock timings.
 """
 
 import numpy as np
@@ -20,14 +20,16 @@ def travel_done_at(plan: vmgrasp.Plan, fraction: float) -> float:
 
 
 @pytest.mark.parametrize("grasp", sorted(MATCHED))
-def test_matched_closures_settle_within_ten_seconds(grasp):
-    # simulated seconds; with the defaults before the pace search the closures took 14-24 s,
-    # 90 % of the travel done after 8-12 s (benchmarks/results/closure_pace.md)
+def test_matched_closures_run_within_five_seconds(grasp):
+    # the plan the hand runs: with the defaults before the pace search the closures took
+    # 14-24 s, 90 % of the travel done after 8-12 s (benchmarks/results/closure_pace.md); the
+    # sphere's simulation still takes 9.4 s, its slow end paced at 1 rad/s (stop 23: 2.8 s)
     entry = grasps.get(grasp)
     plan = vmgrasp.plan(entry.template_for(MATCHED[grasp]))
     assert plan.diagnostics.settled
-    assert plan.times[-1] < 10.0
-    assert travel_done_at(plan, 0.9) < 5.0
+    assert plan.times[-1] < 5.0
+    assert plan.diagnostics.steps * plan.params.timestep < 10.0  # the planning simulation
+    assert travel_done_at(plan, 0.9) < 4.0
 
 
 @pytest.mark.parametrize("kind, size, factor", [("cylinder", 0.05, 1.3), ("box", 0.02, 1.6)])

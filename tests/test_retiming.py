@@ -1,6 +1,7 @@
 """Retiming a plan (vmgrasp.retiming): the same postures at scaled times."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -10,6 +11,7 @@ import pytest
 import vmgrasp
 from vmgrasp.errors import ParameterError
 from vmgrasp.plan_file import Plan
+from vmgrasp.retiming import paced, paced_times
 
 
 @pytest.fixture(scope="module")
@@ -61,3 +63,84 @@ def test_the_duration_option_retimes_and_refuses_in_one_line(plan, tmp_path):
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["closure_time_s"] == pytest.approx(4.0)
     assert Plan.load(out).times[-1] == pytest.approx(4.0)
+
+
+def test_pacing_runs_the_slow_stretches_at_the_floor_by_hand():
+    # one joint: 1 rad in the first second (1 rad/s), 0.1 rad in the next (0.1 rad/s), then still
+    times = np.array([0.0, 1.0, 2.0, 3.0])
+    q = np.array([[0.0], [1.0], [1.1], [1.1]])
+    # at a floor of 0.5 rad/s: the first second stays, the second takes 0.1 / 0.5 = 0.2 s, the
+    # still one MIN_PACE_RATIO (0.02) of its second, so that the times still increase
+    np.testing.assert_allclose(paced_times(times, q, 0.5), [0.0, 1.0, 1.2, 1.22])
+    np.testing.assert_allclose(paced_times(times, q, 0.05), [0.0, 1.0, 2.0, 2.02])  # 0.1 rad/s is above it
+    np.testing.assert_array_equal(paced_times(times, q, 0.0), times)  # 0: the simulation's pace
+    # the fastest joint sets a stretch's speed: a second joint at 0.4 rad/s in the second second
+    two = np.column_stack([q[:, 0], [0.0, 0.0, 0.4, 0.4]])
+    np.testing.assert_allclose(paced_times(times, two, 0.5), [0.0, 1.0, 1.8, 1.82])
+    for bad in (-0.1, float("nan"), float("inf")):
+        with pytest.raises(ParameterError, match="pace floor"):
+            paced_times(times, q, bad)
+
+
+def test_a_paced_plan_keeps_its_postures_and_moves_its_times(plan):
+    fast = paced(plan, 0.3)
+    np.testing.assert_array_equal(fast.q, plan.q)  # the same postures, the same final one
+    assert np.all(np.diff(fast.times) > 0) and fast.times[-1] < plan.times[-1]
+    speed = np.max(np.abs(np.diff(plan.q, axis=0)), axis=1) / np.diff(plan.times)
+    stretched = np.diff(fast.times) / np.diff(plan.times)
+    assert (speed >= 0.3).any() and (speed < 0.3).any()
+    np.testing.assert_allclose(stretched[speed >= 0.3], 1.0)  # the fast stretches as planned
+    assert fast.diagnostics.closure_time == pytest.approx(fast.times[-1])
+    for site, t in plan.diagnostics.arrival_time.items():
+        if t is not None:  # an arrival is where its sample went
+            k = int(np.argmin(np.abs(plan.times - t)))
+            assert fast.diagnostics.arrival_time[site] == pytest.approx(fast.times[k])
+
+
+def test_the_planner_paces_its_plan_and_reports_the_simulated_time():
+    template = vmgrasp.Sphere(diameter=0.07)
+    own = vmgrasp.plan(template, overrides={"pace_floor": 0.0, "final_hold": 0.0})
+    fast = vmgrasp.plan(template, overrides={"pace_floor": 0.75, "final_hold": 0.0})
+    # the same simulation, the same postures; only the plan's times differ
+    np.testing.assert_array_equal(fast.q, own.q)
+    assert fast.diagnostics.steps == own.diagnostics.steps
+    assert own.diagnostics.closure_time == pytest.approx(own.diagnostics.steps * own.params.timestep)
+    np.testing.assert_allclose(fast.times, paced_times(own.times, own.q, 0.75))
+    # the 7 cm sphere's slow end (the little finger curling at ~0.1 rad/s for ~5 s) compressed:
+    # 9.4 s simulated, 3.5 s paced (measured at stop 23)
+    assert own.diagnostics.closure_time > 8.0 and fast.diagnostics.closure_time < 5.0
+    with pytest.raises(ParameterError, match="pace_floor"):
+        vmgrasp.plan(template, overrides={"pace_floor": -1.0})
+    # the power sphere's defaults: paced at 1 rad/s, then the final posture held 2 s
+    default = vmgrasp.plan(template)
+    np.testing.assert_array_equal(default.q[: len(own.q)], own.q)
+    expected = paced_times(own.times, own.q, 1.0)[-1] + 2.0
+    assert default.times[-1] == pytest.approx(expected) and 4.0 < expected < 5.0
+
+
+def test_the_final_hold_appends_the_final_posture():
+    template = vmgrasp.Sphere(diameter=0.07)
+    own = vmgrasp.plan(template, overrides={"pace_floor": 1.0, "final_hold": 0.0})
+    held = vmgrasp.plan(template, overrides={"pace_floor": 1.0, "final_hold": 0.255})
+    # 0.255 s at 100 Hz: 26 more samples, 10 ms apart, the last one cut to end at +0.255 s
+    n = len(own.times)
+    assert len(held.times) == n + 26
+    np.testing.assert_allclose(held.times[:n], own.times)
+    np.testing.assert_allclose(np.diff(held.times[n - 1 :])[:-1], 0.01)
+    assert held.times[-1] == pytest.approx(own.times[-1] + 0.255)
+    np.testing.assert_array_equal(held.q[n:], np.repeat(own.q[-1:], 26, axis=0))
+    assert held.diagnostics.closure_time == pytest.approx(held.times[-1])
+    assert held.diagnostics.final_gap == pytest.approx(own.diagnostics.final_gap)
+
+
+def test_the_plan_command_reports_the_plan_s_and_the_simulation_s_time():
+    r = subprocess.run([sys.executable, "-m", "vmgrasp", "plan", "sphere", "--diameter", "0.07", "--json"],
+                       capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    summary = json.loads(r.stdout)
+    # the 7 cm sphere: 9.44 s simulated, paced to 2.81 s, then 2 s of final hold (stop 23)
+    assert summary["simulated_time_s"] == pytest.approx(9.44, abs=0.05)
+    assert summary["closure_time_s"] == pytest.approx(4.81, abs=0.05)
+    text = subprocess.run([sys.executable, "-m", "vmgrasp", "plan", "sphere", "--diameter", "0.07"],
+                          capture_output=True, text=True, timeout=300).stdout  # fmt: skip
+    assert re.search(r"closure: 4\.\d\d s \(9\.\d\d s simulated\)", text), text

@@ -39,6 +39,7 @@ _EXPORTS = {
     "Plan": "vmgrasp.plan_file",
     "load_plan": "vmgrasp.plan_file",
     "retimed": "vmgrasp.retiming",
+    "paced": "vmgrasp.retiming",
     "Outcome": "vmgrasp.outcome",
     "GRASP_TYPES": "vmgrasp.grasps",
     "default_params": "vmgrasp.grasps",

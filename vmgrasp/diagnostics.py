@@ -13,7 +13,9 @@ class Diagnostics:
 
     Attributes:
         settled: the settling criterion was met before the time limit.
-        closure_time: simulated time of the plan (until settled or the limit).
+        closure_time: duration of the plan: the simulated time until settled (or the
+            limit), less where ``Params.pace_floor`` paced its slow stretches, plus
+            ``Params.final_hold``; the simulated time is ``steps * Params.timestep``.
         compute_time: wall-clock time of the whole planning call.
         step_time: wall-clock time of the stepping alone.
         steps: simulation steps.

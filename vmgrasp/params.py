@@ -66,7 +66,18 @@ class Params:
     max_time: float = _p(30.0, "s", "simulated time limit of a plan", lo=0.1, hi=120.0)
     settle_speed: float = _p(0.02, "rad/s", "settled when every joint moves slower than this ...")
     settle_window: float = _p(0.3, "s", "... for this long", lo=0.0)
-    sample_rate: float = _p(100.0, "Hz", "rate of the samples written to the plan", lo=1.0, hi=1000.0)
+    sample_rate: float = _p(
+        100.0, "Hz", "rate of the samples of the planning simulation written to the plan", lo=1.0, hi=1000.0
+    )
+    pace_floor: float = _p(
+        0.0, "rad/s", "the closure's plan (vmc, and interp over its duration) runs every stretch where all "
+        "joints move slower than this at this speed (same postures, same final posture; 0: the planning "
+        "simulation's own pace; the contact baseline keeps its own timing)", hi=10.0
+    )
+    final_hold: float = _p(
+        0.0, "s", "the closure's plan ends by holding its final posture this long, at sample_rate "
+        "(time for the hand's servos to reach it after a paced closure)", hi=10.0
+    )
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

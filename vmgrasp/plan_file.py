@@ -42,7 +42,8 @@ class Plan:
         times: sample times [s], shape (T,), from 0.
         q: joint positions [rad], shape (T, 24).
         params: the parameters used.
-        diagnostics: measurements of the planning simulation.
+        diagnostics: measurements of the planning simulation (its times are the plan's:
+            paced where ``params.pace_floor`` is set).
         pregrasp: the pre-grasp configuration it was planned with (its JSON form, field
             name -> value; see vmgrasp.grasps), or None for files written before it was
             recorded.

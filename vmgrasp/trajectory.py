@@ -9,10 +9,12 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Trajectory:
-    """The states of the coupled model, sampled at the plan's sample rate.
+    """The states of the coupled model, sampled every 1 / ``sample_rate`` of the simulation.
 
     Attributes:
-        times: sample times [s], shape (T,).
+        times: sample times [s], shape (T,): the simulation's, or the plan's where
+            ``Params.pace_floor`` paced its slow stretches (vmgrasp.planning.planner.
+            paced_trajectory; the states stay the simulation's).
         qpos: full coupled-model positions, shape (T, nq).
         qvel: full coupled-model velocities, shape (T, nv).
         settled: whether the settling criterion was met before the time limit.

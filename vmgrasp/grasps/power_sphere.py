@@ -36,13 +36,19 @@ ENTRY = GraspType(
     pregrasp=PowerSpherePregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01),
     project_params=dict(squeeze=0.02, palm_gap=0.012, spread=0.35, thumb_rotation=0.9, c0=0.075, c_joint=4e-5,
-                        settle_speed=0.05),  # fmt: skip
+                        settle_speed=0.05, pace_floor=1.0, final_hold=2.0),  # fmt: skip
     project_sources={
         "c0": "closure pace (benchmarks/tuning/power_sphere_pace.toml, 168 held-out cases): 142/168 held in 9.2 s "
         "mean simulated closure against 132/168 in 20.0 s with the paper's 0.15 N*s/m and the earlier c_joint 1e-4, "
         "settle_speed 0.02; a stiffer pull (k0 0.15-0.2) closed in 6.8-7.0 s but held 136-139/168",
         "c_joint": "with c0 (same held-out search): lighter joint and contractive damping together",
         "settle_speed": "with c0 (same held-out search)",
+        "pace_floor": "closure pace (stop 23; held-out cases: power_sphere_pace.toml under lift, its 168 cases under "
+        "shake6 (power_sphere_pace_shake6.toml) and 96 farther ones (power_sphere_pace_far.toml)): with final_hold, "
+        "306 of 432 held in 5.1 s mean against 306 in 9.2 s unpaced; paced without the hold 304 in 3.1 s "
+        "(0.5 / 0.75 rad/s: 302 / 301 in 5.0 / 3.8 s)",
+        "final_hold": "with pace_floor (same searches): 2 s held 306 of 432, 1 s 304, 0.5 s 303, none 304; the "
+        "paced closure ends sooner and the servos need the time to reach the final posture",
         "squeeze": "held-out 6 and 8 cm spheres, smaller and displaced: 16/22 held at 20 mm, 10 at 15 mm, "
         "14 at 25-30 mm",
         "palm_gap": "held-out 6 and 8 cm templates: 28/28 size and pose cases held against 24/28 at 15 mm",

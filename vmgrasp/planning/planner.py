@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Mapping
@@ -23,6 +24,7 @@ from vmgrasp.plan_file import PLANNERS, Plan
 from vmgrasp.planning.callback import virtual_forces_installed
 from vmgrasp.planning.coupled_model import CoupledModel, build_coupled_model
 from vmgrasp.planning.measure import ARRIVAL_GAP, compute_diagnostics
+from vmgrasp.retiming import paced_times
 from vmgrasp.templates import Template
 from vmgrasp.trajectory import Trajectory
 
@@ -121,6 +123,26 @@ def simulate(coupled: CoupledModel, *, backend: str = "native") -> Trajectory:
     )
 
 
+def paced_trajectory(coupled: CoupledModel, traj: Trajectory) -> Trajectory:
+    """The trajectory with the plan's times: its slow stretches paced at the parameters'
+    ``pace_floor`` (vmgrasp.retiming.paced_times; unchanged at 0), then its last state held
+    for ``final_hold`` [s] (samples at ``sample_rate``). The states stay the simulation's,
+    and so do ``steps`` (the simulated time is ``steps * timestep``)."""
+    p = coupled.params
+    if p.pace_floor > 0:
+        traj = dataclasses.replace(traj, times=paced_times(traj.times, coupled.hand_q(traj.qpos), p.pace_floor))
+    n = math.ceil(p.final_hold * p.sample_rate - 1e-9)
+    if n == 0:
+        return traj
+    held = traj.times[-1] + np.minimum(np.arange(1, n + 1) / p.sample_rate, p.final_hold)
+    return dataclasses.replace(
+        traj,
+        times=np.concatenate([traj.times, held]),
+        qpos=np.vstack([traj.qpos, np.repeat(traj.qpos[-1:], n, axis=0)]),
+        qvel=np.vstack([traj.qvel, np.zeros((n, traj.qvel.shape[1]))]),
+    )
+
+
 def _calm_runs(moving: np.ndarray, calm_before: int) -> np.ndarray:
     """For each sample, how many consecutive samples up to it were calm (not moving),
     counting ``calm_before`` calm samples before the first."""
@@ -171,7 +193,7 @@ def plan_run(
                                                 variant=variant, backend=backend)  # fmt: skip
         return PlanningRun(result, coupled, path)
     coupled = build_coupled_model(template, entry, params, entry.pregrasp_from(pregrasp))
-    traj = simulate(coupled, backend=backend)
+    traj = paced_trajectory(coupled, simulate(coupled, backend=backend))
     diagnostics: Diagnostics = compute_diagnostics(coupled, traj, backend=backend)
     if diagnostics.energy_growth > ENERGY_TOLERANCE:
         raise PlanningError(

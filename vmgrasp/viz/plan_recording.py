@@ -9,7 +9,8 @@ Entity paths:
     joints/<joint>                joint angles [rad] over time
     forces/contractive/<name>     tension [N] of each contractive spring (positive: pulling)
     forces/repulsive/<site>       push [N] of each repelled point's ReLU spring and damper
-Time runs on the timeline ``time`` (simulated seconds).
+Time runs on the timeline ``time``: the plan's seconds (the simulated ones, or the paced
+ones where ``Params.pace_floor`` ran slow stretches faster; the forces are the simulation's).
 """
 
 from __future__ import annotations
