@@ -49,6 +49,7 @@ from vmgrasp.execution.objects import object_from_template
 from vmgrasp.execution.physical_hand import SERVOS
 from vmgrasp.execution.protocols import get_protocol
 from vmgrasp.outcome import Outcome
+from vmgrasp.overrides import param_overrides
 
 TEMPLATES = (
     ("medium wrap", "cylinder d = 5 cm", vmgrasp.Cylinder(diameter=0.05)),
@@ -322,7 +323,7 @@ def main() -> None:
     parser.add_argument("--held-out", action="store_true", help="the held-out template sizes (HELD_OUT)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="override a parameter")
     args = parser.parse_args()
-    overrides = {k: float(v) for k, v in (item.split("=", 1) for item in args.param)}
+    overrides = param_overrides(args.param)
     command = shlex.join(["python", "benchmarks/payload.py", *sys.argv[1:]])
     start = time.perf_counter()
     rows, timings = run(args.nthread, HELD_OUT if args.held_out else TEMPLATES, overrides)

@@ -59,12 +59,7 @@ def retimed(plan: Plan, duration: float) -> Plan:
         ParameterError: as :func:`check_duration`.
     """
     duration = check_duration(duration)
-    own = float(plan.times[-1])
-    factor = float(duration) / own
-    d = plan.diagnostics
-    arrival = {site: None if t is None else t * factor for site, t in d.arrival_time.items()}
-    diagnostics = dataclasses.replace(d, closure_time=d.closure_time * factor, arrival_time=arrival)
-    return dataclasses.replace(plan, times=plan.times * factor, diagnostics=diagnostics)
+    return _with_times(plan, plan.times * (duration / float(plan.times[-1])))
 
 
 def paced_times(times: np.ndarray, q: np.ndarray, floor: float) -> np.ndarray:
@@ -99,7 +94,12 @@ def paced(plan: Plan, floor: float) -> Plan:
     Raises:
         ParameterError: a negative or non-finite floor.
     """
-    times = paced_times(plan.times, plan.q, floor)
+    return _with_times(plan, paced_times(plan.times, plan.q, floor))
+
+
+def _with_times(plan: Plan, times: np.ndarray) -> Plan:
+    """The plan with new sample times (one per sample, increasing), its diagnostics' times
+    (closure time, arrival times) moved with their samples."""
     d = plan.diagnostics
     arrival = {
         site: None if t is None else float(np.interp(t, plan.times, times)) for site, t in d.arrival_time.items()
