@@ -4,25 +4,40 @@ The tuning objects are the everyday objects' tuning subset (vmgrasp.sweeps.objec
 less the paper set the pipeline reports on (vmgrasp.sweeps.pipeline_run.PAPER_SET); the trial
 seeds (100 to 104) are not the batch's. Each candidate is a change of PipelineSettings.
 
-    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...]
+    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...] [--set tuning|shapes] [--fresh]
 
-writes benchmarks/results/tuning/pipeline/scores.md (trials succeeded per candidate, and per object).
+writes benchmarks/results/tuning/pipeline/scores.md (trials succeeded per candidate, and per object);
+``--set shapes`` runs the synthetic SHAPES instead (round objects that are not balls, and guards)
+and writes scores_shapes.md.
+Each finished trial is appended to trials.csv beside it, keyed by its candidate's settings and
+MuJoCo's version: an interrupted run resumes where it stopped, and a candidate whose settings
+changed is rerun. After a change of the code (not of the settings), rerun with ``--fresh``.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import dataclasses
+import hashlib
+import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
+import mujoco
+import numpy as np
+from rich.console import Console
+from rich.progress import Progress
+
+from vmgrasp.objects import EverydayObject
 from vmgrasp.sweeps.object_run import tuning_subset
 from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
 from vmgrasp.sweeps.pipeline_run import PAPER_SET
 
 SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
+COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
 
 def _fit(**changes):
@@ -31,9 +46,14 @@ def _fit(**changes):
     return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **changes))
 
 
-def _field_fit(cell: float) -> PipelineSettings:
+def _today(**changes) -> PipelineSettings:
+    """Today's pipeline settings with these changes of the cloud fit's."""
     base = PipelineSettings()
-    return dataclasses.replace(base, fit=dataclasses.replace(base.fit, fit_surface="height_field", field_cell=cell))
+    return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **changes))
+
+
+def _field_fit(cell: float) -> PipelineSettings:
+    return _today(fit_surface="height_field", field_cell=cell)
 
 
 CANDIDATES = {
@@ -69,39 +89,138 @@ CANDIDATES = {
     "height-field fit, 3 mm columns": _field_fit(0.003),
     "height-field fit, 4 mm columns": _field_fit(0.004),
     "height-field fit, 6 mm columns": _field_fit(0.006),
+    # then (stop 24): the visible surface decides between a round object's sphere and the hull's first candidate
+    # (a pear: the completed hull's vertical walls rank a cylinder first); a sphere fitted free on one view of an
+    # object that is not a ball comes out far too large (8.6 to 21 cm on the pear), one resting on the table does not
+    "sphere within 0 mm of the first, free": _today(sphere_margin=0.0, sphere_on_table=False),
+    "sphere within 0 mm of the first, resting on the table": _today(sphere_margin=0.0, sphere_on_table=True),
+    "sphere within 1 mm of the first, resting on the table": _today(sphere_margin=0.001, sphere_on_table=True),
+    "sphere resting on the table, no margin": _today(sphere_margin=-1.0, sphere_on_table=True),
 }
 
 
 def objects() -> list[str]:
+    """The tuning objects (the everyday objects' tuning subset less the paper set)."""
     paper = set(PAPER_SET)
     return [n for n in tuning_subset() if n not in paper]
 
 
-def _one(args: tuple[str, str, int]) -> tuple[str, str, int, bool, str, str]:
-    cand, name, seed = args
-    t = run_trial(name, seed=seed, settings=CANDIDATES[cand])
+SHAPES = {
+    # name: (shape, sizes [m], category); the balls, upright cans and the lying rod guard the rest
+    "ball_5cm": ("ellipsoid", (0.05, 0.05, 0.05), "toy"),
+    "ball_6.5cm": ("ellipsoid", (0.065, 0.065, 0.065), "toy"),
+    "ball_8cm": ("ellipsoid", (0.08, 0.08, 0.08), "toy"),
+    "spheroid_10x6.6cm_lying": ("ellipsoid", (0.10, 0.066, 0.066), "fruit"),
+    "spheroid_8x6cm_lying": ("ellipsoid", (0.08, 0.06, 0.06), "fruit"),
+    "spheroid_6x4.5cm_lying": ("ellipsoid", (0.06, 0.045, 0.045), "fruit"),
+    "oblate_7x6cm": ("ellipsoid", (0.07, 0.07, 0.06), "fruit"),
+    "oblate_8x6.5cm": ("ellipsoid", (0.08, 0.08, 0.065), "fruit"),
+    "can_6.5x12cm": ("cylinder", (0.065, 0.12), "can"),
+    "bottle_5x15cm": ("cylinder", (0.05, 0.15), "bottle"),
+    "rod_4x12cm_lying": ("rod", (0.04, 0.12), "tool"),
+}
+"""Synthetic shapes, generated (never reported): round objects that are not balls, and the
+kinds a sphere rule must not take (`--set shapes`)."""
+
+
+def shape_objects(folder: Path) -> list[EverydayObject]:
+    """The SHAPES as meshes in ``folder`` (resting on z = 0, centred on the z axis)."""
+    import trimesh
+
+    out = []
+    for name, (shape, sizes, category) in SHAPES.items():
+        if shape == "ellipsoid":
+            mesh = trimesh.creation.icosphere(subdivisions=3)
+            mesh.apply_scale(np.asarray(sizes) / 2)
+        else:
+            mesh = trimesh.creation.cylinder(radius=sizes[0] / 2, height=sizes[1], sections=48)
+            if shape == "rod":
+                mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
+        mesh.apply_translation([0.0, 0.0, -mesh.bounds[0, 2]])
+        path = folder / f"{name}.obj"
+        mesh.export(path)
+        out.append(EverydayObject(name=name, pieces=(path,), category=category, source="generated"))
+    return out
+
+
+def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bool, str, str]:
+    cand, obj, seed = args
+    t = run_trial(obj, seed=seed, settings=CANDIDATES[cand])
     kind = t.template.kind if t.template is not None else "-"
-    return cand, name, seed, t.success, t.stage, kind
+    return cand, t.name, seed, t.success, t.stage, kind
+
+
+def _config(cand: str) -> str:
+    """A digest of the candidate's settings (their repr) that keys its cached trials."""
+    return hashlib.sha256(repr(CANDIDATES[cand]).encode()).hexdigest()[:16]
+
+
+def _cached(path: Path) -> dict[tuple[str, str, int], tuple[str, str, int, bool, str, str]]:
+    """The finished trials of earlier runs whose candidate's settings and MuJoCo are today's."""
+    done = {}
+    if not path.exists():
+        return done
+    with path.open(newline="") as f:
+        for r in csv.DictReader(f):
+            if any(r.get(k) in (None, "") for k in COLUMNS):
+                continue  # the half-written last line of an interrupted run
+            c = r["candidate"]
+            if c in CANDIDATES and r["config"] == _config(c) and r["mujoco"] == mujoco.__version__:
+                key = (c, r["object"], int(r["seed"]))
+                done[key] = (*key, r["success"] == "1", r["stage"], r["kind"])
+    return done
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--only", nargs="*", help="candidate names to run (default: all)")
+    ap.add_argument("--set", choices=("tuning", "shapes"), default="tuning",
+                    help="the tuning objects (scores.md) or the synthetic SHAPES (scores_shapes.md)")  # fmt: skip
+    ap.add_argument("--fresh", action="store_true", help="discard the finished trials of earlier runs")
     args = ap.parse_args()
+    err = Console(stderr=True)
     cands = args.only or list(CANDIDATES)
-    jobs = [(c, n, s) for c in cands for n in objects() for s in SEEDS]
-    start = time.perf_counter()
-    with ProcessPoolExecutor(args.workers) as pool:
-        rows = list(pool.map(_one, jobs))
-    wall = time.perf_counter() - start
+    unknown = [c for c in cands if c not in CANDIDATES]
+    if unknown:
+        err.print(f"error: unknown candidate {unknown[0]!r}", markup=False, highlight=False)
+        raise SystemExit(2)
     OUT.mkdir(parents=True, exist_ok=True)
+    cache = OUT / "trials.csv"
+    if args.fresh:
+        cache.unlink(missing_ok=True)
+    done = _cached(cache)
+    with tempfile.TemporaryDirectory(prefix="vmgrasp-shapes-") as tmp:
+        objs = shape_objects(Path(tmp)) if args.set == "shapes" else objects()
+        names = [o if isinstance(o, str) else o.name for o in objs]
+        pairs = list(zip(objs, names, strict=True))
+        jobs = [(c, o, s) for c in cands for o, n in pairs for s in SEEDS if (c, n, s) not in done]
+        start = time.perf_counter()
+        new = not cache.exists() or cache.stat().st_size == 0
+        with cache.open("a", newline="") as f, ProcessPoolExecutor(args.workers) as pool, Progress(console=err) as bar:
+            out = csv.writer(f)
+            if new:
+                out.writerow(COLUMNS)
+            task = bar.add_task(f"pipeline tuning ({args.set})", total=len(jobs))
+            for fut in as_completed([pool.submit(_one, j) for j in jobs]):
+                row = fut.result()
+                done[row[:3]] = row
+                out.writerow([row[0], _config(row[0]), mujoco.__version__, row[1], row[2], int(row[3]), row[4], row[5]])
+                f.flush()
+                bar.advance(task)
+        wall = time.perf_counter() - start
+    # the record: every candidate with all its trials done (the ones just run and those of earlier runs)
+    cands = [c for c in CANDIDATES if all((c, n, s) in done for n in names for s in SEEDS)]
+    rows = [done[(c, n, s)] for c in cands for n in names for s in SEEDS]
+    what = ("the synthetic SHAPES of this script, generated by it" if args.set == "shapes"
+            else "the everyday objects' tuning subset less the paper set")  # fmt: skip
     lines = [
-        "# Pipeline perception choices, on the tuning objects",
+        "# Pipeline perception choices, on " + ("synthetic shapes" if args.set == "shapes" else "the tuning objects"),
         "",
-        f"Objects: {', '.join(objects())} (the everyday objects' tuning subset less the paper set); "
-        f"seeds {', '.join(map(str, SEEDS))}; {len(rows)} trials in {wall:.0f} s "
-        f"(`python benchmarks/tune_pipeline.py --workers {args.workers}`).",
+        f"Objects: {', '.join(names)} ({what}); "
+        f"seeds {', '.join(map(str, SEEDS))}; {len(rows)} trials, {len(jobs)} of them run by the last invocation "
+        f"in {wall:.0f} s (`python benchmarks/tune_pipeline.py --workers {args.workers} --set {args.set}`); "
+        f"MuJoCo {mujoco.__version__}.",
         "",
         "| candidate | trials succeeded |",
         "|---|---:|",
@@ -110,14 +229,15 @@ def main() -> None:
         ok = sum(r[3] for r in rows if r[0] == c)
         lines.append(f"| {c} | {ok} of {sum(r[0] == c for r in rows)} |")
     lines += ["", "| object | " + " | ".join(cands) + " |", "|---|" + "---:|" * len(cands)]
-    for n in objects():
+    for n in names:
         cells = []
         for c in cands:
             mine = [r for r in rows if r[0] == c and r[1] == n]
             stages = ",".join(sorted({r[4] for r in mine if not r[3]}))
             cells.append(f"{sum(r[3] for r in mine)}/{len(mine)} {mine[0][5]}" + (f" ({stages})" if stages else ""))
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
-    (OUT / "scores.md").write_text("\n".join(lines) + "\n")
+    name = "scores_shapes.md" if args.set == "shapes" else "scores.md"
+    (OUT / name).write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
 

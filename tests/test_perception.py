@@ -243,6 +243,51 @@ def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
         CloudFitSettings(along_rays=True)
 
 
+def _lying_spheroid(rng, yaw_deg, semi=(0.052, 0.033, 0.033), centre=(0.01, 0.02, 0.033)):
+    """The seen half of a prolate spheroid (a pear's 10.4 x 6.6 x 6.6 cm) lying on the table,
+    its long axis turned ``yaw_deg`` from the camera's line of sight, noisy along the rays."""
+    t = np.radians(yaw_deg)
+    rot = np.array([[np.cos(t), -np.sin(t), 0.0], [np.sin(t), np.cos(t), 0.0], [0.0, 0.0, 1.0]])
+    v = rng.normal(size=(20000, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    a = np.asarray(semi)
+    normals = (v / a) @ rot.T
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    return _noisy_along_rays(_seen(np.asarray(centre) + (v * a) @ rot.T, normals), rng)
+
+
+def test_a_sphere_resting_on_the_table_and_the_visible_surface_s_choice_of_kind():
+    """Hand-set answers: a resting sphere's centre lies its radius above the table, and on
+    one view of a lying 10.4 x 6.6 x 6.6 cm spheroid its diameter is near the 6.6 cm the
+    spheroid stands (the free sphere: 8.7-11 cm). With its long axis across the line of
+    sight, the visible surface lies nearer a sphere than the hull's first candidate, a
+    cylinder (5.2 mm RMS against 4.6 free), so with ``sphere_margin`` 0 the sphere goes first;
+    with the axis along the line of sight the cylinder fits better (3.7 against 4.2 mm) and
+    stays first; a ball stays a ball, its size within 1 mm."""
+    rng = np.random.default_rng(7)
+    resting = CloudFitSettings(sphere_on_table=True, sphere_margin=0.0)
+    free = CloudFitSettings(sphere_on_table=False, sphere_margin=-1.0)
+    across = _seg(_lying_spheroid(rng, 90.0))  # (the camera looks along +x)
+    assert fit_cloud(across, settings=free, viewpoint=CAMERA).fit.best.kind == "cylinder"
+    chosen = fit_cloud(across, settings=resting, viewpoint=CAMERA).fit.best
+    assert chosen.kind == "sphere"
+    assert chosen.pose.position[2] == pytest.approx(chosen.sizes["diameter"] / 2, abs=1e-9)
+    assert chosen.sizes["diameter"] == pytest.approx(0.066, abs=0.008)
+    loose = next(c for c in fit_cloud(across, settings=free, viewpoint=CAMERA).fit.candidates if c.kind == "sphere")
+    assert loose.sizes["diameter"] > 0.085  # what the resting fit avoids
+    along = _seg(_lying_spheroid(rng, 0.0))
+    assert fit_cloud(along, settings=resting, viewpoint=CAMERA).fit.best.kind == "cylinder"
+    rb, c = 0.035, np.array([0.0, 0.03, 0.035])
+    v = rng.normal(size=(12000, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    ball = fit_cloud(_seg(_noisy_along_rays(_seen(c + rb * v, v), rng)), settings=resting, viewpoint=CAMERA).fit.best
+    assert ball.kind == "sphere"
+    assert ball.sizes["diameter"] == pytest.approx(2 * rb, abs=0.001)
+    np.testing.assert_allclose(ball.pose.position, c, atol=0.001)
+    with pytest.raises(TemplateError, match="sphere_margin must be finite"):
+        CloudFitSettings(sphere_margin=float("nan"))
+
+
 def test_the_seen_centre_of_mass_of_a_knife_lies_near_its_handle():
     """A knife lying flat, seen from above: a 2 cm high, 8 cm long handle and a 2 mm blade
     12 cm long, both 2 cm wide. By hand, the volume's centre lies (8 * 2 * 4 + 12 * 0.2 * 14) /

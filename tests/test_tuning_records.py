@@ -196,3 +196,49 @@ def test_object_search_file_is_a_valid_record(path):
             grasps.get(grasp).default_params().replace(**fields)
         for grasp, fields in settings.pregrasp.items():
             grasps.get(grasp).pregrasp_from(fields)
+
+
+def _load_tune_pipeline():
+    spec = importlib.util.spec_from_file_location("tune_pipeline", ROOT / "benchmarks" / "tune_pipeline.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["tune_pipeline"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_pipeline_search_s_synthetic_shapes_have_their_declared_sizes(tmp_path):
+    tp = _load_tune_pipeline()
+    shapes = tp.shape_objects(tmp_path)
+    assert [o.name for o in shapes] == list(tp.SHAPES)
+    for obj in shapes:
+        shape, sizes, category = tp.SHAPES[obj.name]
+        mesh = obj.mesh()
+        assert mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-12)  # resting on the table
+        if shape == "ellipsoid":
+            expected = sizes
+        elif shape == "cylinder":
+            expected = (sizes[0], sizes[0], sizes[1])
+        else:  # a rod lies along x
+            expected = (sizes[1], sizes[0], sizes[0])
+        assert mesh.extents == pytest.approx(expected, abs=0.001), obj.name
+        assert obj.category == category and obj.density > 0
+
+
+def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
+    """A cached trial counts when its candidate's settings and MuJoCo are today's; a row of
+    other settings, another MuJoCo or an unknown candidate, and a torn last line do not."""
+    import mujoco
+
+    tp = _load_tune_pipeline()
+    cand = next(iter(tp.CANDIDATES))
+    path = tmp_path / "trials.csv"
+    with path.open("w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(tp.COLUMNS)
+        out.writerow([cand, tp._config(cand), mujoco.__version__, "ycb_lemon", 100, 1, "execution", "sphere"])
+        out.writerow([cand, "0" * 16, mujoco.__version__, "ycb_lemon", 101, 1, "execution", "sphere"])
+        out.writerow([cand, tp._config(cand), "3.0.0", "ycb_lemon", 102, 1, "execution", "sphere"])
+        out.writerow(["no such candidate", tp._config(cand), mujoco.__version__, "ycb_lemon", 103, 0, "fit", "-"])
+        f.write(f'"{cand}",{tp._config(cand)},{mujoco.__version__},ycb_lemon,104')  # torn
+    done = tp._cached(path)
+    assert done == {(cand, "ycb_lemon", 100): (cand, "ycb_lemon", 100, True, "execution", "sphere")}

@@ -37,7 +37,13 @@ scene gives for free: the object stands on the table plane. In two steps:
    ``sphere_rms`` (about the depth noise) goes first. The shadows give a ball's completed
    hull vertical walls below its equator, so the hull alone can rank a cylinder above it
    (a racquetball at some yaws); the visible surface of a ball lies on a sphere to within
-   the noise, and a cylinder's or a box's does not.
+   the noise, and a cylinder's or a box's does not. Two options, measured on the tuning
+   objects and on synthetic round shapes (benchmarks/tune_pipeline.py) and not adopted:
+   ``sphere_margin``, a sphere goes first also when the visible points lie on their own
+   free sphere within that margin of the first candidate's residual (the hull ranks a
+   pear a cylinder); and ``sphere_on_table``, the sphere fitted resting on the table plane
+   (its centre its radius above it), which keeps a non-ball's sphere near the object's
+   size where a free sphere on one view comes out far too large (8.6-21 cm on the pear).
 
 4. **Along the rays.** A depth camera errs along its rays, not across the surface, and the
    silhouette's farthest points (step 2) take the noise's outward tail on the side facing
@@ -101,6 +107,15 @@ class CloudFitSettings:
             hull of the points and their shadows, or "height_field", the columns of
             vmgrasp.perception.height_field (which keep a lying handle apart from its head).
         field_cell: [m] the height field's column side.
+        sphere_on_table: a sphere is fitted resting on the table plane (its centre its radius
+            above the plane: two coordinates and the radius), not free (three and the radius).
+            One view of a roundish object that is not a ball (a pear) fits a free sphere far
+            too large; a ball on a table touches it. Then the rules of step 3 read the
+            visible points' own free sphere's residual. (Not adopted: step 3.)
+        sphere_margin: [m] a graspable sphere whose visible points lie on a sphere within
+            this of the first candidate's residual also goes first (negative: never): the
+            visible surface, not the completed hull, decides between a round object's
+            sphere and cylinder. (Not adopted: step 3.)
     """
 
     upright_angle: float = 30.0
@@ -117,6 +132,8 @@ class CloudFitSettings:
     ray_shell: float = 0.003
     fit_surface: str = "hull"
     field_cell: float = 0.004
+    sphere_on_table: bool = False
+    sphere_margin: float = -1.0
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
@@ -127,6 +144,8 @@ class CloudFitSettings:
             raise TemplateError(f"cloud fit fit_surface must be one of {surfaces}, got {self.fit_surface!r}")
         if not self.field_cell > 0:
             raise TemplateError(f"cloud fit field_cell must be positive, got {self.field_cell!r} m")
+        if not np.isfinite(self.sphere_margin):
+            raise TemplateError(f"cloud fit sphere_margin must be finite (negative: off), got {self.sphere_margin!r} m")
 
 
 @dataclass(frozen=True, eq=False)
@@ -195,8 +214,14 @@ def fit_cloud(
     fit = fit_template(surface, kind=kind)
     view = None if viewpoint is None else np.asarray(viewpoint, dtype=float)
     refined = [_refined(c, pts, completed, seg, s, view if c.kind in s.along_rays else None) for c in fit.candidates]
-    if kind is None and s.sphere_rms > 0:
-        refined = _sphere_first(refined, s.sphere_rms)
+    if kind is None and (s.sphere_rms > 0 or s.sphere_margin >= 0):
+        surface_rms = None  # how round the visible surface is: the free sphere's residual
+        sphere = next((c for c in fit.candidates if c.kind == "sphere"), None)
+        if s.sphere_on_table and sphere is not None:
+            free = dataclasses.replace(s, sphere_on_table=False)
+            sphere_view = view if "sphere" in s.along_rays else None
+            surface_rms = _refined(sphere, pts, completed, seg, free, sphere_view).residual
+        refined = _sphere_first(refined, s.sphere_rms, s.sphere_margin, surface_rms)
     return CloudFit(
         fit=dataclasses.replace(fit, best=refined[0], candidates=tuple(refined)),
         hull_vertices=np.asarray(hull.vertices),
@@ -205,12 +230,18 @@ def fit_cloud(
     )
 
 
-def _sphere_first(cands: list[TemplateCandidate], rms: float) -> list[TemplateCandidate]:
-    """The candidates with a graspable sphere that fits the visible points within ``rms``
-    moved to the front (step 3 of the module docstring)."""
+def _sphere_first(
+    cands: list[TemplateCandidate], rms: float, margin: float = -1.0, surface_rms: float | None = None
+) -> list[TemplateCandidate]:
+    """The candidates with a graspable sphere moved to the front where the visible points lie
+    on a sphere within ``rms``, or within ``margin`` of the first candidate's residual (step 3
+    of the module docstring; a negative margin: that test is off). ``surface_rms``: the
+    visible points' RMS distance to their own free sphere (None: the sphere candidate's)."""
     for k, c in enumerate(cands):
-        if c.kind == "sphere" and c.graspable and c.residual <= rms and k > 0:
-            return [c, *cands[:k], *cands[k + 1 :]]
+        if c.kind == "sphere" and c.graspable and k > 0:
+            r = c.residual if surface_rms is None else surface_rms
+            if r <= rms or (margin >= 0 and r <= cands[0].residual + margin):
+                return [c, *cands[:k], *cands[k + 1 :]]
     return cands
 
 
@@ -226,9 +257,10 @@ def _refined(
     centre = np.asarray(c.pose.position, dtype=float)
     why = c.reason.split("; residual")[0] + "; refitted to the visible points"
     if c.kind == "sphere":
-        centre, radius = _fit_sphere(pts, centre, c.sizes["diameter"] / 2, s.loss_scale)
+        rest = _TableRest(seg) if s.sphere_on_table else None
+        centre, radius = _fit_sphere(pts, centre, c.sizes["diameter"] / 2, s.loss_scale, rest)
         if view is not None:
-            centre, radius, _ = _fit_along_rays(pts, _unit(pts - view), centre, radius, s)
+            centre, radius, _ = _fit_along_rays(pts, _unit(pts - view), centre, radius, s, rest)
         res = np.linalg.norm(pts - centre, axis=1) - radius
         sizes = {"diameter": 2 * radius}
     elif c.kind == "cylinder":
@@ -323,6 +355,7 @@ def _fit_along_rays(
     c0: np.ndarray,
     r0: float,
     s: CloudFitSettings,
+    rest: _TableRest | None = None,
 ) -> tuple[np.ndarray, float, bool]:
     """The circle or sphere refitted to the points within ``s.ray_shell`` of it along their rays
     (soft-L1, ``s.iterations`` rounds, each reselecting): a depth camera's noise lies along
@@ -330,23 +363,56 @@ def _fit_along_rays(
     round fitted): the last good fit, ``c0`` and ``r0`` when too few points are near them
     or the first round diverges. For a cylinder's section (points and rays projected into
     the plane across its axis) the distances are in that plane: along the rays times the
-    cosine of their angle to the plane."""
+    cosine of their angle to the plane. ``rest``: a sphere resting on the table plane."""
     from scipy.optimize import least_squares
 
-    k = points.shape[1]
-    x = np.array([*c0, r0], dtype=float)
+    shape = rest or _Free(points.shape[1])
+    x = shape.params(c0, r0)
     fitted = False
     for _ in range(s.iterations):
-        near = np.abs(along_ray_residual(points, rays, x[:k], x[k])) <= s.ray_shell
+        near = np.abs(along_ray_residual(points, rays, *shape.sphere(x))) <= s.ray_shell
         if np.count_nonzero(near) < s.min_points:
             break
         p, d = points[near], rays[near]
-        sol = least_squares(lambda y, p=p, d=d: along_ray_residual(p, d, y[:k], y[k]), x, loss="soft_l1",
+        sol = least_squares(lambda y, p=p, d=d: along_ray_residual(p, d, *shape.sphere(y)), x, loss="soft_l1",
                             f_scale=s.loss_scale)  # fmt: skip
-        if not (np.all(np.isfinite(sol.x)) and sol.x[k] > 0):
+        if not (np.all(np.isfinite(sol.x)) and sol.x[-1] > 0):
             break  # diverged (a surface far from this kind): the last good fit stands
         x, fitted = sol.x, True
-    return x[:k], float(x[k]), fitted
+    centre, radius = shape.sphere(x)
+    return centre, radius, fitted
+
+
+class _Free:
+    """A circle's or sphere's parameters: the centre's ``k`` coordinates, then the radius."""
+
+    def __init__(self, k: int) -> None:
+        self.k = k
+
+    def params(self, centre: np.ndarray, radius: float) -> np.ndarray:
+        return np.array([*centre, max(radius, 1e-3)], dtype=float)
+
+    def sphere(self, x: np.ndarray) -> tuple[np.ndarray, float]:
+        return x[: self.k], float(x[self.k])
+
+
+class _TableRest:
+    """A sphere resting on the table plane: its centre's two coordinates in the plane, then
+    the radius (the centre lies its radius above the plane)."""
+
+    def __init__(self, seg: Segmentation) -> None:
+        self.normal = np.asarray(seg.normal, dtype=float)
+        self.origin = self.normal * seg.offset  # the plane's point nearest the world's origin
+        helper = np.array([1.0, 0.0, 0.0]) if abs(self.normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        e1 = np.cross(self.normal, helper)
+        e1 /= np.linalg.norm(e1)
+        self.basis = np.column_stack([e1, np.cross(self.normal, e1)])
+
+    def params(self, centre: np.ndarray, radius: float) -> np.ndarray:
+        return np.array([*((np.asarray(centre) - self.origin) @ self.basis), max(radius, 1e-3)], dtype=float)
+
+    def sphere(self, x: np.ndarray) -> tuple[np.ndarray, float]:
+        return self.origin + self.basis @ x[:2] + x[2] * self.normal, float(x[2])
 
 
 def _fit_circle(xy: np.ndarray, c0: np.ndarray, r0: float, scale: float) -> tuple[np.ndarray, float]:
@@ -361,16 +427,21 @@ def _fit_circle(xy: np.ndarray, c0: np.ndarray, r0: float, scale: float) -> tupl
     return sol.x[:2], float(sol.x[2])
 
 
-def _fit_sphere(pts: np.ndarray, c0: np.ndarray, r0: float, scale: float) -> tuple[np.ndarray, float]:
+def _fit_sphere(
+    pts: np.ndarray, c0: np.ndarray, r0: float, scale: float, rest: _TableRest | None = None
+) -> tuple[np.ndarray, float]:
     from scipy.optimize import least_squares
 
-    def residual(x: np.ndarray) -> np.ndarray:
-        return np.linalg.norm(pts - x[:3], axis=1) - x[3]
+    shape = rest or _Free(3)
 
-    sol = least_squares(residual, np.array([*c0, max(r0, 1e-3)]), loss="soft_l1", f_scale=scale)
-    if not (np.all(np.isfinite(sol.x)) and sol.x[3] > 0):
+    def residual(x: np.ndarray) -> np.ndarray:
+        centre, radius = shape.sphere(x)
+        return np.linalg.norm(pts - centre, axis=1) - radius
+
+    sol = least_squares(residual, shape.params(c0, r0), loss="soft_l1", f_scale=scale)
+    if not (np.all(np.isfinite(sol.x)) and sol.x[-1] > 0):
         raise TemplateError("the sphere fit to the cloud diverged")
-    return sol.x[:3], float(sol.x[3])
+    return shape.sphere(sol.x)
 
 
 def _box_distance(local: np.ndarray, half: np.ndarray) -> np.ndarray:
