@@ -34,22 +34,26 @@ from vmgrasp.objects import EverydayObject
 from vmgrasp.sweeps.object_run import tuning_subset
 from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
 from vmgrasp.sweeps.pipeline_run import PAPER_SET
+from vmgrasp.sweeps.table import truncate_torn_tail
 
 SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
 COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
 
-def _fit(**changes):
-    base = PipelineSettings(com_cell=0.0, seen_com_margin=0.01)  # (the hull's centre of mass 1 cm behind an edge,
-    # as these were compared)
+def _with_fit(base: PipelineSettings, **changes) -> PipelineSettings:
+    """``base`` with these changes of its cloud fit's settings."""
     return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **changes))
+
+
+def _fit(**changes) -> PipelineSettings:
+    # (the hull's centre of mass 1 cm behind an edge, as these were compared)
+    return _with_fit(PipelineSettings(com_cell=0.0, seen_com_margin=0.01), **changes)
 
 
 def _today(**changes) -> PipelineSettings:
     """Today's pipeline settings with these changes of the cloud fit's."""
-    base = PipelineSettings()
-    return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **changes))
+    return _with_fit(PipelineSettings(), **changes)
 
 
 def _field_fit(cell: float) -> PipelineSettings:
@@ -160,10 +164,11 @@ def _cached(path: Path) -> dict[tuple[str, str, int], tuple[str, str, int, bool,
     done = {}
     if not path.exists():
         return done
+    truncate_torn_tail(path)  # the half-written last line of an interrupted run: the next append starts afresh
     with path.open(newline="") as f:
         for r in csv.DictReader(f):
             if any(r.get(k) in (None, "") for k in COLUMNS):
-                continue  # the half-written last line of an interrupted run
+                continue  # a damaged row
             c = r["candidate"]
             if c in CANDIDATES and r["config"] == _config(c) and r["mujoco"] == mujoco.__version__:
                 key = (c, r["object"], int(r["seed"]))
@@ -193,8 +198,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="vmgrasp-shapes-") as tmp:
         objs = shape_objects(Path(tmp)) if args.set == "shapes" else objects()
         names = [o if isinstance(o, str) else o.name for o in objs]
-        pairs = list(zip(objs, names, strict=True))
-        jobs = [(c, o, s) for c in cands for o, n in pairs for s in SEEDS if (c, n, s) not in done]
+        jobs = [(c, o, s) for c in cands for o, n in zip(objs, names, strict=True) for s in SEEDS
+                if (c, n, s) not in done]  # fmt: skip
         start = time.perf_counter()
         new = not cache.exists() or cache.stat().st_size == 0
         with cache.open("a", newline="") as f, ProcessPoolExecutor(args.workers) as pool, Progress(console=err) as bar:

@@ -15,15 +15,16 @@ ROOT = Path(__file__).resolve().parents[1]
 SEARCHES = sorted((ROOT / "benchmarks" / "tuning").glob("*.toml"))
 
 
-def _load_tune():
-    spec = importlib.util.spec_from_file_location("tune", ROOT / "benchmarks" / "tune.py")
+def _load_script(name: str):
+    """A benchmarks/ script imported as a module."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
-    sys.modules["tune"] = module  # dataclasses look their module up by name
+    sys.modules[name] = module  # dataclasses look their module up by name
     spec.loader.exec_module(module)
     return module
 
 
-tune = _load_tune()
+tune = _load_script("tune")
 
 
 def historical_pinch_trials() -> list[Trial]:
@@ -198,16 +199,8 @@ def test_object_search_file_is_a_valid_record(path):
             grasps.get(grasp).pregrasp_from(fields)
 
 
-def _load_tune_pipeline():
-    spec = importlib.util.spec_from_file_location("tune_pipeline", ROOT / "benchmarks" / "tune_pipeline.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["tune_pipeline"] = module
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_the_pipeline_search_s_synthetic_shapes_have_their_declared_sizes(tmp_path):
-    tp = _load_tune_pipeline()
+    tp = _load_script("tune_pipeline")
     shapes = tp.shape_objects(tmp_path)
     assert [o.name for o in shapes] == list(tp.SHAPES)
     for obj in shapes:
@@ -229,7 +222,7 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
     other settings, another MuJoCo or an unknown candidate, and a torn last line do not."""
     import mujoco
 
-    tp = _load_tune_pipeline()
+    tp = _load_script("tune_pipeline")
     cand = next(iter(tp.CANDIDATES))
     path = tmp_path / "trials.csv"
     with path.open("w", newline="") as f:
