@@ -221,3 +221,52 @@ def test_a_plain_lying_pen_resting_on_a_facet_edge_is_taken_at_the_tables_edge(t
     # the centre of mass (the rod's middle) 1 cm behind the edge
     edge, out = np.asarray(placement.support.point), np.asarray(placement.support.outward)
     assert (np.zeros(2) - edge) @ out == pytest.approx(-0.01, abs=1e-3)
+
+
+@pytest.mark.parametrize(("behind", "stays"), [(0.02, True), (-0.02, False)])
+def test_an_object_left_at_a_tables_edge_stays_only_with_its_mass_on_the_table(behind, stays):
+    from vmgrasp.execution.rest import rest_motion
+
+    # a 12 x 6 x 2 cm box along x, its centre of mass ``behind`` [m] behind an edge at x = 0
+    box = vmgrasp.FlatBox(thickness=0.02, width=0.06, length=0.12,
+                          pose=Pose((-behind, 0.0, 0.01), (math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5))))  # fmt: skip
+    obj = RealObject(shape=box, support=TableEdge((0.0, 0.0), (1.0, 0.0)))
+    motion = rest_motion(obj, 1.0)
+    if stays:
+        assert motion.displacement < 1e-3 and motion.rotation < 1.0
+    else:  # it tips over the edge and falls to the floor
+        assert motion.displacement > 0.1
+
+
+def _arch(folder) -> str:
+    """A 2 cm bar 18 cm long along x, 2.5 cm above the table on two 2 x 2 x 2.5 cm feet at
+    its ends (pieces of one object): its hull rests on the feet and spans the gap between
+    them, the object itself rests only on the feet."""
+    folder.mkdir()
+    bar = trimesh.creation.cylinder(radius=0.01, height=0.18, sections=32)
+    bar.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, (0, 1, 0)))
+    bar.apply_translation((0.0, 0.0, 0.035))
+    bar.export(folder / "collision_000.obj")
+    for k, x in enumerate((-0.08, 0.08)):
+        foot = trimesh.creation.box(extents=(0.02, 0.02, 0.025))
+        foot.apply_translation((x, 0.0, 0.0125))
+        foot.export(folder / f"collision_00{k + 1}.obj")
+    return str(folder)
+
+
+def test_a_lying_object_is_taken_at_the_tables_edge_only_where_it_rests_there_unaided(tmp_path):
+    import dataclasses
+
+    from vmgrasp.execution.rest import rest_motion
+
+    obj = vmgrasp.objects.load(_arch(tmp_path / "arch"))
+    fit, real = vmgrasp.fit_template(obj.mesh()), obj.real_object()
+    assert fit.best.kind == "cylinder"
+    # judged by its hull's footprint alone, the edge 1 cm beyond the centre of mass looks
+    # fine (the hull's bottom face crosses it); left there, the bar tips off the table
+    by_hull = vmgrasp.place(fit, real, rules=PlacementRules(rest_kinds=()))
+    assert by_hull.support is not None and by_hull.support.point[0] == pytest.approx(0.01, abs=1e-3)
+    assert rest_motion(dataclasses.replace(real, support=by_hull.support)).displacement > 0.1
+    # the rule simulates the rest: no edge holds the arch, so it is taken on the table
+    placement = vmgrasp.place(fit, real)
+    assert placement.support is None and placement.approach.startswith("above") and placement.clear

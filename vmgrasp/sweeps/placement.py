@@ -31,6 +31,12 @@ object (no per-object table):
      object's hull surface within ``pinch_band`` of that edge), ties short ends first;
    * box standing on edge: its top edge, pinched from above, thumb on either face.
 
+   An edge is only tried where the object, left there alone, rests (``rest_kinds``: the
+   judge's world simulates it for ``rest_time`` with nothing else touching it): an object
+   of several pieces rests on the pieces that touch the table, which its hull's footprint
+   does not show (a banana on its two ends), and a short box whose centre of mass lies
+   beyond the edge would fall before any hand arrived.
+
    When no approach clears, the one with the most clearance is kept, and the judge says
    why it is invalid.
 
@@ -54,6 +60,7 @@ import numpy as np
 from vmgrasp.errors import PlanningError, TemplateError
 from vmgrasp.execution.evaluate import start_clearance
 from vmgrasp.execution.objects import MeshShape, RealObject, TableEdge
+from vmgrasp.execution.rest import rest_motion
 from vmgrasp.execution.world import build_world
 from vmgrasp.objects import TemplateCandidate, TemplateFit
 from vmgrasp.planning.coupled_model import build_coupled_model
@@ -97,6 +104,14 @@ class PlacementRules:
         thickest_end_first: try a flat box's ends in the order of that thickness, thickest first.
         box_long_sides_first: try a flat box's long sides before its short ends (a
             shorter lever from the pinch to the centre of mass).
+        rest_kinds: template kinds whose object, put at a table's edge, must rest there
+            unaided: simulated alone on that table for ``rest_time``, its centre of mass
+            moves less than ``rest_tolerance``; an edge where it does not is not tried
+            (a person who slides an object to a table's edge does not let it fall; a
+            short box whose centre of mass lay beyond the edge rested on the pinch's
+            open index finger, under its overhanging end, which no real setup arranges).
+        rest_time: [s] how long the object is left alone at the edge.
+        rest_tolerance: [m] the most its centre of mass may move while it rests.
     """
 
     table_clearance: float = 0.002
@@ -117,6 +132,9 @@ class PlacementRules:
     box_long_sides_first: bool = False
     pinch_band: float = 0.015
     thickest_end_first: bool = True
+    rest_kinds: tuple[str, ...] = ("cylinder", "box")
+    rest_time: float = 1.0
+    rest_tolerance: float = 0.01
 
 
 @dataclass(frozen=True)
@@ -489,6 +507,14 @@ def object_surface(real: RealObject) -> np.ndarray:
     return real.pose.apply(np.asarray(samples))
 
 
+def rests_at_edge(real: RealObject, edge: TableEdge, rules: PlacementRules) -> bool:
+    """Whether ``real`` (in the world) rests unaided on a table whose edge is ``edge``
+    (vmgrasp.execution.rest): its centre of mass moves less than ``rules.rest_tolerance``
+    in ``rules.rest_time``."""
+    motion = rest_motion(dataclasses.replace(real, support=edge), rules.rest_time)
+    return motion.displacement < rules.rest_tolerance
+
+
 def place(
     fit: TemplateFit,
     real: RealObject,
@@ -523,10 +549,16 @@ def place(
         com = object_com(real)
     best: Placement | None = None
     tried = 0
+    rests: dict[TableEdge, bool] = {}
     for candidate in graspable_candidates(fit, kind):
         template = candidate.template()
         template = template.with_pose(real.pose.compose(template.pose))
         for label, turned, support in approaches(template, points, rules, surface, com):
+            if support is not None and template.kind in rules.rest_kinds:
+                if support not in rests:
+                    rests[support] = rests_at_edge(real, support, rules)
+                if not rests[support]:
+                    continue
             tried += 1
             result = _margin(turned, dataclasses.replace(real, support=support), rules, settings)
             if result is None:
