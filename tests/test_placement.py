@@ -270,3 +270,19 @@ def test_a_lying_object_is_taken_at_the_tables_edge_only_where_it_rests_there_un
     # the rule simulates the rest: no edge holds the arch, so it is taken on the table
     placement = vmgrasp.place(fit, real)
     assert placement.support is None and placement.approach.startswith("above") and placement.clear
+
+
+def test_a_large_ball_is_approached_tilted_first_and_lifted(tmp_path):
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=0.045)
+    ball.apply_translation((0, 0, 0.045))
+    obj = vmgrasp.objects.load(_export(ball, tmp_path / "ball9.stl"))
+    fit = vmgrasp.fit_template(obj.mesh())
+    assert fit.best.kind == "sphere" and fit.best.template().diameter >= PlacementRules().large_sphere
+    straight = vmgrasp.place(fit, obj.real_object(), rules=PlacementRules(large_sphere=1.0))
+    assert straight.approach == "above, tilt 0 deg"
+    result = vmgrasp.grasp_object(obj)
+    assert result.placement.approach == "above, tilt 30 deg" and result.placement.clear
+    # the palm 30 deg from facing straight down
+    approach = result.placement.template.pose.rotation[:, 0]
+    assert math.degrees(math.acos(-approach[2])) == pytest.approx(30.0, abs=0.5)
+    assert result.success, result.outcome.reason

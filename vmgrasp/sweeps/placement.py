@@ -12,7 +12,8 @@ object (no per-object table):
    clears the table by ``table_clearance`` and the object by ``object_clearance`` wins:
 
    * sphere: from above (the palm facing down), then tilted towards the thumb's side in
-     steps, at four headings; then from the side, thumb up;
+     steps, at four headings (a sphere of ``large_sphere`` or more: tilted 30 deg first);
+     then from the side, thumb up;
    * upright cylinder (axis within ``upright_angle`` of vertical): from the side, thumb
      up, first across the section's thin direction (the palm on a flattened bottle's
      wide face), then at the other headings; then the same with the grasp raised along
@@ -81,6 +82,10 @@ class PlacementRules:
             the planner's own 2 mm from the template).
         upright_angle: [deg] a cylinder axis (box normal) within this of vertical is upright (lying flat).
         sphere_tilts: [deg] tilts of a sphere's from-above approach about the fingers' axis, in order.
+        large_sphere: [m] a sphere of at least this diameter tries ``large_sphere_tilts``
+            instead (chosen on synthetic balls on a table: benchmarks/tune_large_sphere.py).
+        large_sphere_tilts: [deg] the tilts of a large sphere, in order (tilted first: from
+            straight above, the fingers of an open hand close on a large ball's upper half).
         sphere_headings: headings of the fingers around a sphere, evenly spaced.
         cylinder_tilts: [deg] tilts of a lying cylinder's from-above approach about its axis, in order.
         lying_edge: grasp a lying cylinder at a table's edge (before trying it on the table).
@@ -118,6 +123,8 @@ class PlacementRules:
     object_clearance: float = 0.003
     upright_angle: float = 45.0
     sphere_tilts: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0)
+    large_sphere: float = 0.08
+    large_sphere_tilts: tuple[float, ...] = (30.0, -30.0, 15.0, -15.0, 45.0, -45.0, 0.0)
     sphere_headings: int = 4
     cylinder_tilts: tuple[float, ...] = (0.0, -20.0, 20.0, -40.0, 40.0, -60.0, 60.0)
     lying_edge: bool = True
@@ -373,7 +380,8 @@ def approaches(
     rot = template.pose.rotation
     centre = np.asarray(template.pose.position)
     if isinstance(template, Sphere):
-        for tilt in rules.sphere_tilts:
+        tilts = rules.large_sphere_tilts if template.diameter >= rules.large_sphere else rules.sphere_tilts
+        for tilt in tilts:
             for heading in _headings(rules.sphere_headings, np.array([1.0, 0.0, 0.0]), UP):
                 t = np.radians(tilt)
                 yield f"above, tilt {tilt:g} deg", _turned(template, _frame(-np.cos(t) * UP + np.sin(t) * heading,
