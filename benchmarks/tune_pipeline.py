@@ -34,6 +34,7 @@ from vmgrasp.objects import EverydayObject
 from vmgrasp.sweeps.object_run import tuning_subset
 from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
 from vmgrasp.sweeps.pipeline_run import PAPER_SET
+from vmgrasp.sweeps.placement import PlacementRules
 from vmgrasp.sweeps.table import truncate_torn_tail
 
 SEEDS = (100, 101, 102, 103, 104)
@@ -100,6 +101,11 @@ CANDIDATES = {
     "sphere within 0 mm of the first, resting on the table": _today(sphere_margin=0.0, sphere_on_table=True),
     "sphere within 1 mm of the first, resting on the table": _today(sphere_margin=0.001, sphere_on_table=True),
     "sphere resting on the table, no margin": _today(sphere_margin=-1.0, sphere_on_table=True),
+    # then (stop 25): a seen sphere of 8 cm or more tilted 30 deg first, as the everyday objects' rule does
+    # (PlacementRules.large_sphere, chosen on generated balls); the adopted keeps every seen sphere straight
+    # from above first (PipelineSettings.seen_large_sphere = 1.0)
+    "seen large spheres tilted first (the objects' rule)": PipelineSettings(
+        seen_large_sphere=PlacementRules().large_sphere),
 }
 
 

@@ -407,6 +407,30 @@ def test_pipeline_trial_on_the_ground_truth_skips_perception():
     assert trial.template.kind == mesh_fit.kind and trial.template.sizes == mesh_fit.sizes
 
 
+def test_a_seen_large_ball_is_approached_straight_from_above_and_a_known_one_tilted(tmp_path):
+    import dataclasses
+
+    import trimesh
+
+    from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=0.045)
+    ball.apply_translation((0, 0, 0.045))
+    path = tmp_path / "ball9.stl"
+    ball.export(path)
+    # what the camera saw keeps every sphere straight from above first (seen_large_sphere);
+    # the ground truth's fit uses the objects' rule: 9 cm is tilted 30 deg first
+    seen = run_trial(path, seed=1)
+    truth = run_trial(path, seed=1, settings=dataclasses.replace(PipelineSettings(), ground_truth=True))
+    assert seen.template.kind == truth.template.kind == "sphere"
+    assert seen.template.template().diameter >= PlacementRules().large_sphere
+    assert seen.placement.approach == "above, tilt 0 deg"
+    assert truth.placement.approach == "above, tilt 30 deg"
+    objects_rule = dataclasses.replace(PipelineSettings(), seen_large_sphere=PlacementRules().large_sphere)
+    assert run_trial(path, seed=1, settings=objects_rule).placement.approach == "above, tilt 30 deg"
+
+
 def test_pipeline_trial_with_the_object_outside_the_view_is_a_segmentation_failure():
     import dataclasses
 

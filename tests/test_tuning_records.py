@@ -235,3 +235,17 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
         f.write(f'"{cand}",{tp._config(cand)},{mujoco.__version__},ycb_lemon,104')  # torn
     done = tp._cached(path)
     assert done == {(cand, "ycb_lemon", 100): (cand, "ycb_lemon", 100, True, "execution", "sphere")}
+
+
+def test_the_large_sphere_search_chooses_today_s_threshold_on_generated_balls(tmp_path):
+    from vmgrasp.objects import fit_template, load
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_large_sphere")
+    chosen = [v for k, v in search.CANDIDATES.items() if k.endswith("(chosen)")]
+    assert chosen == [PlacementRules().large_sphere]
+    # the balls are the script's own meshes, resting on the table at their declared sizes
+    ball = load(search.ball(tmp_path, 0.09))
+    assert ball.mesh().bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    fitted = fit_template(ball.mesh()).best
+    assert fitted.kind == "sphere" and fitted.template().diameter == pytest.approx(0.09, abs=0.001)

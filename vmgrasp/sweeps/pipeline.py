@@ -88,6 +88,12 @@ class PipelineSettings:
             stays (the placement rule's ``com_margin`` for what the camera saw; the ground
             truth keeps ``rules.com_margin``): one view misplaces a real object's centre of
             mass by a centimetre or two (chosen in benchmarks/tune_pipeline.py).
+        seen_large_sphere: [m] the placement rule's ``large_sphere`` for what the camera
+            saw (the ground truth keeps ``rules.large_sphere``): one view fits a cup or a
+            mug as a sphere of 8.5-9.5 cm, which from straight above the hand holds and
+            tilted 30 deg it does not; 1.0: every seen sphere straight from above first
+            (chosen in benchmarks/tune_pipeline.py: 37 of 90 against 33 for the objects'
+            8 cm).
     """
 
     camera: DepthCamera = field(default_factory=DepthCamera)
@@ -103,6 +109,7 @@ class PipelineSettings:
     ground_truth: bool = False
     com_cell: float = 0.005
     seen_com_margin: float = 0.03
+    seen_large_sphere: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -320,7 +327,7 @@ def run_trial_traced(
             trimesh.Trimesh(fit.hull_vertices, fit.hull_faces).export(hull_path)
             seen = RealObject(shape=MeshShape(pieces=(str(hull_path),)), friction=s.friction)
             com = seen_centre_of_mass(seg, s.com_cell) if s.com_cell > 0 else None
-            rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin)
+            rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin, large_sphere=s.seen_large_sphere)
             placement = place(fit.fit, seen, kind=kind, rules=rules, settings=s.plan, com=com)
     lap("placement")
     if placement is not None:
