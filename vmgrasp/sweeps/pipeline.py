@@ -90,8 +90,8 @@ class PipelineSettings:
             mass by a centimetre or two (chosen in benchmarks/tune_pipeline.py).
         seen_large_sphere: [m] the placement rule's ``large_sphere`` for what the camera
             saw (the ground truth keeps ``rules.large_sphere``): one view fits a cup or a
-            mug as a sphere of 8.5-9.5 cm, which from straight above the hand holds and
-            tilted 30 deg it does not; 1.0: every seen sphere straight from above first
+            mug as a sphere of 8.5-9.5 cm, which the hand holds more often from straight
+            above than tilted 30 deg; 1.0: every seen sphere straight from above first
             (chosen in benchmarks/tune_pipeline.py: 37 of 90 against 33 for the objects'
             8 cm).
     """
