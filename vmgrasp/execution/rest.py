@@ -26,14 +26,12 @@ class RestMotion:
     """How an object moved, left alone on its support.
 
     Attributes:
-        displacement: [m] of its centre of mass (body origin) after the time.
+        displacement: [m] of its frame's origin (a mesh's own origin) after the time.
         rotation: [deg] after the time.
-        seconds: [s] simulated.
     """
 
     displacement: float
     rotation: float
-    seconds: float
 
 
 def rest_motion(obj: RealObject, seconds: float = 1.0) -> RestMotion:
@@ -55,4 +53,4 @@ def rest_motion(obj: RealObject, seconds: float = 1.0) -> RestMotion:
     mujoco.mj_step(model, data, nstep=max(1, round(seconds / model.opt.timestep)))
     turn = np.zeros(3)
     mujoco.mju_subQuat(turn, data.xquat[body], q0)
-    return RestMotion(float(np.linalg.norm(data.xpos[body] - p0)), float(np.degrees(np.linalg.norm(turn))), seconds)
+    return RestMotion(float(np.linalg.norm(data.xpos[body] - p0)), float(np.degrees(np.linalg.norm(turn))))

@@ -403,10 +403,7 @@ class _TableRest:
     def __init__(self, seg: Segmentation) -> None:
         self.normal = np.asarray(seg.normal, dtype=float)
         self.origin = self.normal * seg.offset  # the plane's point nearest the world's origin
-        helper = np.array([1.0, 0.0, 0.0]) if abs(self.normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        e1 = np.cross(self.normal, helper)
-        e1 /= np.linalg.norm(e1)
-        self.basis = np.column_stack([e1, np.cross(self.normal, e1)])
+        self.basis = np.column_stack(seg.plane_axes())
 
     def params(self, centre: np.ndarray, radius: float) -> np.ndarray:
         return np.array([*((np.asarray(centre) - self.origin) @ self.basis), max(radius, 1e-3)], dtype=float)

@@ -103,9 +103,7 @@ def binned_feet(seg: Segmentation, cell: float) -> tuple[np.ndarray, np.ndarray,
     normal = np.asarray(seg.normal, dtype=float)
     height = np.maximum(seg.height(pts), 0.0)
     foot = pts - height[:, None] * normal[None, :]
-    u = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
-    u /= np.linalg.norm(u)
-    v = np.cross(normal, u)
+    u, v = seg.plane_axes()
     keys = np.floor(np.column_stack([foot @ u, foot @ v]) / cell).astype(np.int64)
     return foot, height, u, v, keys
 

@@ -80,6 +80,14 @@ class Segmentation:
         """[m] the points' heights above the table plane."""
         return points @ self.normal - self.offset
 
+    def plane_axes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Unit axes u, v of the table plane (``v = normal x u``; u across the world's x
+        unless the normal lies near it)."""
+        normal = np.asarray(self.normal, dtype=float)
+        u = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
+        u /= np.linalg.norm(u)
+        return u, np.cross(normal, u)
+
     def to_dict(self) -> dict:
         """JSON-ready summary."""
         return {

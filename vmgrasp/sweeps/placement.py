@@ -110,13 +110,13 @@ class PlacementRules:
         box_long_sides_first: try a flat box's long sides before its short ends (a
             shorter lever from the pinch to the centre of mass).
         rest_kinds: template kinds whose object, put at a table's edge, must rest there
-            unaided: simulated alone on that table for ``rest_time``, its centre of mass
-            moves less than ``rest_tolerance``; an edge where it does not is not tried
+            unaided: simulated alone on that table for ``rest_time``, its frame moves
+            less than ``rest_tolerance``; an edge where it does not is not tried
             (a person who slides an object to a table's edge does not let it fall; a
             short box whose centre of mass lay beyond the edge rested on the pinch's
             open index finger, under its overhanging end, which no real setup arranges).
         rest_time: [s] how long the object is left alone at the edge.
-        rest_tolerance: [m] the most its centre of mass may move while it rests.
+        rest_tolerance: [m] the most its frame may move while it rests.
     """
 
     table_clearance: float = 0.002
@@ -517,7 +517,7 @@ def object_surface(real: RealObject) -> np.ndarray:
 
 def rests_at_edge(real: RealObject, edge: TableEdge, rules: PlacementRules) -> bool:
     """Whether ``real`` (in the world) rests unaided on a table whose edge is ``edge``
-    (vmgrasp.execution.rest): its centre of mass moves less than ``rules.rest_tolerance``
+    (vmgrasp.execution.rest): its frame moves less than ``rules.rest_tolerance``
     in ``rules.rest_time``."""
     motion = rest_motion(dataclasses.replace(real, support=edge), rules.rest_time)
     return motion.displacement < rules.rest_tolerance
