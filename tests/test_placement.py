@@ -265,7 +265,7 @@ def test_a_lying_object_is_taken_at_the_tables_edge_only_where_it_rests_there_un
     # judged by its hull's footprint alone, the edge 1 cm beyond the centre of mass looks
     # fine (the hull's bottom face crosses it); left there, the bar tips off the table
     by_hull = vmgrasp.place(fit, real, rules=PlacementRules(rest_kinds=()))
-    assert by_hull.support is not None and by_hull.support.point[0] == pytest.approx(0.01, abs=1e-3)
+    assert by_hull.support is not None and abs(by_hull.support.point[0]) == pytest.approx(0.01, abs=1e-3)  # either end
     assert rest_motion(dataclasses.replace(real, support=by_hull.support)).displacement > 0.1
     # the rule simulates the rest: no edge holds the arch, so it is taken on the table
     placement = vmgrasp.place(fit, real)
@@ -286,3 +286,45 @@ def test_a_large_ball_is_approached_tilted_first_and_lifted(tmp_path):
     approach = result.placement.template.pose.rotation[:, 0]
     assert math.degrees(math.acos(-approach[2])) == pytest.approx(30.0, abs=0.5)
     assert result.success, result.outcome.reason
+
+
+def _lying_cylinder(path, diameter: float, length: float) -> str:
+    """A round cylinder (48 sides) lying on the table, its axis along y, its centre at
+    (0, 0, diameter / 2): a roller, which the closing fingers can push away."""
+    rod = trimesh.creation.cylinder(radius=diameter / 2, height=length, sections=48)
+    rod.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, (1, 0, 0)))
+    rod.apply_translation((0.0, 0.0, diameter / 2))
+    return _export(rod, path)
+
+
+def test_a_short_lying_can_is_wrapped_with_the_thumb_on_it_not_past_its_end(tmp_path):
+    # a 4 cm can 8 cm long is too short to overhang a table's edge: taken on the table
+    path = _lying_cylinder(tmp_path / "can.stl", 0.04, 0.08)
+    result = vmgrasp.grasp_object(path)
+    placement = result.placement
+    assert placement.support is None and placement.approach == "above, tilt 0 deg, shifted 4.0 cm"
+    # the grasp moved half the can's length (the cap) away from the thumb's end (the
+    # template's +z): the can lies towards the thumb from the grasp's centre
+    template = placement.template
+    offset = (np.array([0.0, 0.0, 0.02]) - np.asarray(template.pose.position)) @ template.pose.rotation[:, 2]
+    assert offset == pytest.approx(0.04, abs=1e-6)
+    assert result.success, result.outcome.reason
+    # centred, the thumb closes past the can's end, and the fingers push it off the table
+    centred = vmgrasp.grasp_object(path, rules=PlacementRules(lying_shift=0.0))
+    assert centred.placement.approach == "above, tilt 0 deg"
+    assert not centred.success and centred.outcome.height_gained < -0.2
+
+
+def test_at_a_tables_edge_the_thumb_closes_on_the_part_resting_on_the_table(tmp_path):
+    path = _lying_cylinder(tmp_path / "roller.stl", 0.05, 0.16)
+    result = vmgrasp.grasp_object(path)
+    placement = result.placement
+    assert placement.approach.startswith("table edge") and placement.support is not None
+    thumb = placement.template.pose.rotation[:2, 2]  # the thumb's end of the grasp, horizontal
+    assert thumb @ np.asarray(placement.support.outward) == pytest.approx(-1.0, abs=1e-6)
+    assert result.success, result.outcome.reason
+    # the thumb towards the overhanging end closes past it: the fingers curling under the
+    # end roll the cylinder off the edge, to the floor 30 cm below
+    outwards = vmgrasp.grasp_object(path, rules=PlacementRules(lying_thumb_inward=False))
+    assert outwards.placement.template.pose.rotation[:2, 2] @ np.asarray(outwards.placement.support.outward) > 0.99
+    assert not outwards.success and outwards.outcome.height_gained < -0.2

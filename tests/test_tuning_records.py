@@ -2,6 +2,7 @@
 
 import csv
 import importlib.util
+import math
 import sys
 from pathlib import Path
 
@@ -249,3 +250,25 @@ def test_the_large_sphere_search_chooses_today_s_threshold_on_generated_balls(tm
     assert ball.mesh().bounds[0][2] == pytest.approx(0.0, abs=1e-9)
     fitted = fit_template(ball.mesh()).best
     assert fitted.kind == "sphere" and fitted.template().diameter == pytest.approx(0.09, abs=0.001)
+
+
+def test_the_lying_cylinder_search_chooses_today_s_rules_on_generated_cylinders(tmp_path):
+    import dataclasses
+
+    from vmgrasp.objects import fit_template, load
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_lying_cylinder")
+    chosen = [v for k, v in search.CANDIDATES.items() if k.endswith("(chosen)")]
+    assert len(chosen) == 1 and dataclasses.replace(PlacementRules(), **chosen[0]) == PlacementRules()
+    # the candidate before is today's rule with its three changes undone
+    assert search.CANDIDATES[next(iter(search.CANDIDATES))] == {
+        "lying_shift": 0.0, "lying_edge_diameter": math.inf, "lying_thumb_inward": False}  # fmt: skip
+    # the cylinders are the script's own meshes, lying on the table at their declared sizes
+    rod = load(search.lying_cylinder(tmp_path, 0.05, 0.16))
+    assert rod.mesh().bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    fitted = fit_template(rod.mesh()).best
+    assert fitted.kind == "cylinder"
+    assert fitted.template().diameter == pytest.approx(0.05, abs=0.001)
+    assert fitted.template().height == pytest.approx(0.16, abs=0.002)
+    assert abs(fitted.template().pose.rotation[1, 2]) == pytest.approx(1.0, abs=1e-3)  # its axis along y

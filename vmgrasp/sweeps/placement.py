@@ -18,14 +18,17 @@ object (no per-object table):
      up, first across the section's thin direction (the palm on a flattened bottle's
      wide face), then at the other headings; then the same with the grasp raised along
      the axis in ``axial_shifts``, so the little finger clears the table;
-   * lying cylinder: first at a table's edge, one end overhanging it (a person slides a
-     hammer or a pen to the edge, and the fingers curl under the handle where the table is
-     not): the edge across the axis, the object's centre of mass ``com_margin`` behind it
-     and inside what the object rests on there (no end whose footprint would leave it
-     tipping over the edge),
+   * lying cylinder: first, if thinner than ``lying_edge_diameter``, at a table's edge,
+     one end overhanging it (a person slides a hammer or a pen to the edge, and the fingers
+     curl under the handle where the table is not): the edge across the axis, the
+     object's centre of mass ``com_margin`` behind it and inside what the object rests on
+     there (no end whose footprint would leave it tipping over the edge),
      the grasp ``lying_overhangs`` beyond it along the held part, from above, tilted about
-     the axis in steps, thumb towards either end and either end overhanging; then on the
-     table, from above, tilted in the same steps;
+     the axis in steps, either end overhanging, the thumb towards the table first
+     (``lying_thumb_inward``), then towards the overhanging end; then on the table, from
+     above, tilted in the same steps, the grasp first moved ``lying_shift`` along the axis
+     away from the thumb (so that the thumb closes on a short object, not past its end),
+     then centred;
    * flat box lying flat: the object at a table's edge, the grasped end overhanging it
      by ``overhang`` (the index curls under it, as on the sweeps' platform): each of the
      four ends in turn, the thickest first where the pinch closes (the box sized from the
@@ -90,6 +93,20 @@ class PlacementRules:
         cylinder_tilts: [deg] tilts of a lying cylinder's from-above approach about its axis, in order.
         lying_edge: grasp a lying cylinder at a table's edge (before trying it on the table).
         lying_edge_first: the table's edge before the table (False: after it).
+        lying_edge_diameter: [m] only a lying cylinder thinner than this is tried at a
+            table's edge: the fingers curl under a thin handle there, and from above on the
+            table the wrap encloses a thick one (chosen on synthetic lying cylinders:
+            benchmarks/tune_lying_cylinder.py).
+        lying_thumb_inward: at a table's edge, the thumb towards the table first, then
+            towards the overhanging end. The wrap's thumb closes about 7 cm along the axis
+            from the middle finger: towards the overhanging end, past it, and the fingers
+            curling under the end push the object unopposed (a round one rolls off the
+            edge); towards the table, on the part that rests there (same search).
+        lying_shift: [m] a lying cylinder's from-above grasp is first moved this far along
+            the axis away from the thumb's end (at most half the held part's height), then
+            tried centred: the wrap's thumb closes about 7 cm along the axis from the
+            middle finger, past the end of a short object, and the fingers then push the
+            object unopposed (same search).
         lying_overhangs: [m] how far beyond the edge a lying cylinder's grasp centre lies,
             in order (the fingers' half span and a margin; the grasp stays on the held part).
         com_margin: [m] how far behind the edge the object's centre of mass stays, and how far
@@ -129,6 +146,9 @@ class PlacementRules:
     cylinder_tilts: tuple[float, ...] = (0.0, -20.0, 20.0, -40.0, 40.0, -60.0, 60.0)
     lying_edge: bool = True
     lying_edge_first: bool = True
+    lying_edge_diameter: float = 0.055
+    lying_thumb_inward: bool = True
+    lying_shift: float = 0.05
     lying_overhangs: tuple[float, ...] = (0.045, 0.055, 0.065)
     com_margin: float = 0.01
     footprint_angle: float = 5.0
@@ -283,9 +303,13 @@ def _thin_direction(band: np.ndarray, axis: np.ndarray) -> np.ndarray:
     return minor[0] * u + minor[1] * v
 
 
-def _lying_above(template: Cylinder, rules: PlacementRules) -> Iterator[tuple[str, Template, TableEdge | None]]:
-    """A lying cylinder from above, tilted about its axis, thumb towards either end."""
+def _lying_above(
+    template: Cylinder, rules: PlacementRules, shift: float = 0.0
+) -> Iterator[tuple[str, Template, TableEdge | None]]:
+    """A lying cylinder from above, tilted about its axis, thumb towards either end; the
+    grasp moved ``shift`` [m] along the axis away from the thumb's end."""
     axis = template.pose.rotation[:, 2]
+    centre = np.asarray(template.pose.position)
     for tilt in rules.cylinder_tilts:
         for sign in (1.0, -1.0):
             end = sign * axis
@@ -293,7 +317,8 @@ def _lying_above(template: Cylinder, rules: PlacementRules) -> Iterator[tuple[st
             down /= np.linalg.norm(down)
             t = np.radians(tilt)
             x = np.cos(t) * down + np.sin(t) * np.cross(end, down)
-            yield f"above, tilt {tilt:g} deg", _turned(template, _frame(x, end)), None
+            label = f"above, tilt {tilt:g} deg" + (f", shifted {shift * 100:.1f} cm" if shift else "")
+            yield label, _turned(template, _frame(x, end), centre - shift * end), None
 
 
 FOOTPRINT_HEIGHT = 0.002
@@ -407,8 +432,13 @@ def approaches(
                            _turned(template, _frame(heading, axis), centre + shift * axis, **sizes), None)  # fmt: skip
         else:
             above = list(_lying_above(template, rules))
-            use_edge = rules.lying_edge and com is not None
+            use_edge = rules.lying_edge and com is not None and template.diameter < rules.lying_edge_diameter
             edges = list(_lying_edges(template, above, rules, com, points)) if use_edge else []
+            if rules.lying_thumb_inward:  # stable: the thumb towards the table first, in the order above
+                edges.sort(key=lambda e: float(e[1].pose.rotation[:2, 2] @ np.asarray(e[2].outward)) >= 0.0)
+            shift = min(rules.lying_shift, template.height / 2)
+            if shift > 0:  # the thumb onto a short object first, then centred
+                above = list(_lying_above(template, rules, shift)) + above
             yield from (edges + above) if rules.lying_edge_first else (above + edges)
     elif isinstance(template, FlatBox):
         normal = rot[:, 2]
