@@ -30,7 +30,7 @@ import trimesh
 
 import vmgrasp
 from vmgrasp.atomic import write_text_atomic
-from vmgrasp.objects import load
+from vmgrasp.objects import EverydayObject, load
 from vmgrasp.sweeps.object_run import Jitter, run_object_trials
 from vmgrasp.sweeps.placement import PlacementRules
 
@@ -56,23 +56,30 @@ def ball(folder: Path, diameter: float) -> Path:
     return path
 
 
+def score(objects: list[EverydayObject], candidates: dict[str, PlacementRules], workers: int) -> dict[str, list[int]]:
+    """Each candidate's successful trials per object, as in ``vmgrasp objects run`` (placed
+    and planned once, executed at the nominal placement and 4 jittered ones, seed 0, lift);
+    progress on stderr. Shared with benchmarks/tune_lying_cylinder.py."""
+    table: dict[str, list[int]] = {}
+    for name, rules in candidates.items():
+        row = []
+        for obj in objects:
+            _, trials = run_object_trials(obj, protocol="lift", jitter=Jitter(), seed=0, workers=workers, rules=rules)
+            row.append(sum(o.success for _, o in trials))
+        table[name] = row
+        print(f"{name}: {sum(row)} of {5 * len(objects)}  {row}", file=sys.stderr, flush=True)
+    return table
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
     start = time.perf_counter()
-    table: dict[str, list[int]] = {}
     with tempfile.TemporaryDirectory(prefix="vmgrasp-balls-") as tmp:
         objects = [load(ball(Path(tmp), d)) for d in BALLS]
-        for name, threshold in CANDIDATES.items():
-            rules = dataclasses.replace(PlacementRules(), large_sphere=threshold)
-            row = []
-            for obj in objects:
-                _, trials = run_object_trials(obj, protocol="lift", jitter=Jitter(), seed=0, workers=args.workers,
-                                              rules=rules)  # fmt: skip
-                row.append(sum(o.success for _, o in trials))
-            table[name] = row
-            print(f"{name}: {sum(row)} of {5 * len(BALLS)}  {row}", file=sys.stderr, flush=True)
+        rules = {name: dataclasses.replace(PlacementRules(), large_sphere=t) for name, t in CANDIDATES.items()}
+        table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start
     head = " | ".join(f"{d * 100:g} cm" for d in BALLS)
     lines = [

@@ -40,11 +40,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
+from tune_large_sphere import score  # benchmarks/ is on the path when this file is run as a script
 
 import vmgrasp
 from vmgrasp.atomic import write_text_atomic
 from vmgrasp.objects import load
-from vmgrasp.sweeps.object_run import Jitter, run_object_trials
 from vmgrasp.sweeps.placement import PlacementRules
 
 DIAMETERS = (0.02, 0.025, 0.03, 0.035, 0.04, 0.045, 0.05, 0.06, 0.07)
@@ -90,18 +90,10 @@ def main() -> None:
     args = ap.parse_args()
     start = time.perf_counter()
     shapes = [(d, n) for d in DIAMETERS for n in LENGTHS]
-    table: dict[str, list[int]] = {}
     with tempfile.TemporaryDirectory(prefix="vmgrasp-cylinders-") as tmp:
         objects = [load(lying_cylinder(Path(tmp), d, n)) for d, n in shapes]
-        for name, change in CANDIDATES.items():
-            rules = dataclasses.replace(PlacementRules(), **change)
-            row = []
-            for obj in objects:
-                _, trials = run_object_trials(obj, protocol="lift", jitter=Jitter(), seed=0, workers=args.workers,
-                                              rules=rules)  # fmt: skip
-                row.append(sum(o.success for _, o in trials))
-            table[name] = row
-            print(f"{name}: {sum(row)} of {5 * len(shapes)}", file=sys.stderr, flush=True)
+        rules = {name: dataclasses.replace(PlacementRules(), **change) for name, change in CANDIDATES.items()}
+        table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start
     by_d = [[k for k, (d, _) in enumerate(shapes) if d == dd] for dd in DIAMETERS]
     head = " | ".join(f"{d * 100:g} cm" for d in DIAMETERS)

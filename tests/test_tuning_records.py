@@ -17,7 +17,10 @@ SEARCHES = sorted((ROOT / "benchmarks" / "tuning").glob("*.toml"))
 
 
 def _load_script(name: str):
-    """A benchmarks/ script imported as a module."""
+    """A benchmarks/ script imported as a module (benchmarks/ on the path, as when the
+    script runs: some import their siblings)."""
+    if str(ROOT / "benchmarks") not in sys.path:
+        sys.path.append(str(ROOT / "benchmarks"))
     spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module  # dataclasses look their module up by name
