@@ -36,3 +36,15 @@ def test_the_support_holds_the_sphere_against_the_early_thumb(plan_of):
     assert first["th"] < 1.0 and all(first.get(f, np.inf) > 1.5 for f in ("ff", "mf", "rf", "lf"))
     assert supported.displacement.max() < 0.005
     assert free.displacement_at(2.0) > supported.displacement_at(2.0) + 0.02
+
+
+def test_the_free_spheres_stay_in_the_hand(plan_of):
+    # measured (stop 27, benchmarks/closure_displacement.py): with gravity off and no support the
+    # thumb touches first (0.39 / 0.55 s) and pushes the ball, and the other fingers still cage
+    # it: the 7 cm ends 4.5 cm from its start, touched by the middle, ring and little fingers and
+    # the thumb; the 5 cm 1.0 cm away. With the outer fingers spread 0.15 rad or less (instead of
+    # 0.2) both are pushed out of the hand (38-53 cm away)
+    for diameter, farthest in ((0.05, 0.02), (0.07, 0.05)):
+        free = closure_motion(plan_of("sphere", diameter), supported=False)
+        assert free.displacement[-1] < farthest
+        assert "th" in free.touching_end and len(free.touching_end) >= 4

@@ -23,12 +23,13 @@ def travel_done_at(plan: vmgrasp.Plan, fraction: float) -> float:
 def test_matched_closures_run_within_five_seconds(grasp):
     # the plan the hand runs: with the defaults before the pace search the closures took
     # 14-24 s, 90 % of the travel done after 8-12 s (benchmarks/results/closure_pace.md); the
-    # sphere's simulation still takes 9.4 s, its slow end paced at 1 rad/s (stop 23: 2.8 s)
+    # sphere's simulation still takes 10.3 s (9.4 s before stop 27's 0.2 rad spread), its slow
+    # end paced at 1 rad/s (2.9 s)
     entry = grasps.get(grasp)
     plan = vmgrasp.plan(entry.template_for(MATCHED[grasp]))
     assert plan.diagnostics.settled
     assert plan.times[-1] < 5.0
-    assert plan.diagnostics.steps * plan.params.timestep < 10.0  # the planning simulation
+    assert plan.diagnostics.steps * plan.params.timestep < 11.0  # the planning simulation
     assert travel_done_at(plan, 0.9) < 4.0
 
 

@@ -221,3 +221,17 @@ def test_the_wrap_s_deeper_grip_carries_a_heavier_cylinder():
     earlier = evaluate(vmgrasp.plan(template, overrides=dict(squeeze=0.025, rest_floor=0.5, settle_speed=0.05)), obj)
     assert today.success, today.reason
     assert not earlier.success and "rose" in earlier.reason
+
+
+def test_the_sphere_s_closer_fingers_carry_a_heavier_ball():
+    # measured (benchmarks/payload.py --held-out, the ladder at friction 0.7; the spread chosen in
+    # benchmarks/tuning/power_sphere_spread.toml): the held-out 8 cm sphere holds 0.6 kg with the
+    # fingers spread 0.2 rad and drops 0.45 kg with the earlier 0.35 rad; at the end of the
+    # closure the ring finger, the one under the ball's equator, presses 7.8 N against 4.8 N
+    template = vmgrasp.Sphere(diameter=0.08)
+    density = 0.6 / (4.0 / 3.0 * np.pi * template.radius**3)
+    obj = object_from_template(template, density=density, friction=0.7)
+    today = evaluate(vmgrasp.plan(template), obj)
+    earlier = evaluate(vmgrasp.plan(template, overrides=dict(spread=0.35)), obj)
+    assert today.success, today.reason
+    assert not earlier.success and "rose -30" in earlier.reason  # it fell to the floor

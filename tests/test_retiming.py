@@ -138,9 +138,10 @@ def test_the_plan_command_reports_the_plan_s_and_the_simulation_s_time():
                        capture_output=True, text=True, timeout=300)  # fmt: skip
     assert r.returncode == 0, r.stderr
     summary = json.loads(r.stdout)
-    # the 7 cm sphere: 9.44 s simulated, paced to 2.81 s, then 2 s of final hold (stop 23)
-    assert summary["simulated_time_s"] == pytest.approx(9.44, abs=0.05)
-    assert summary["closure_time_s"] == pytest.approx(4.81, abs=0.05)
+    # the 7 cm sphere: 10.34 s simulated, paced to 2.88 s, then 2 s of final hold (stop 27, the
+    # fingers spread 0.2 rad; stop 23, spread 0.35 rad: 9.44 s, paced to 2.81 s)
+    assert summary["simulated_time_s"] == pytest.approx(10.34, abs=0.05)
+    assert summary["closure_time_s"] == pytest.approx(4.88, abs=0.05)
     text = subprocess.run([sys.executable, "-m", "vmgrasp", "plan", "sphere", "--diameter", "0.07"],
                           capture_output=True, text=True, timeout=300).stdout  # fmt: skip
-    assert re.search(r"closure: 4\.\d\d s \(9\.\d\d s simulated\)", text), text
+    assert re.search(r"closure: 4\.\d\d s \(10\.\d\d s simulated\)", text), text

@@ -35,7 +35,7 @@ ENTRY = GraspType(
     mechanism="vmgrasp.planning.mechanisms.power_sphere:PowerSphere",
     pregrasp=PowerSpherePregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01),
-    project_params=dict(squeeze=0.02, palm_gap=0.012, spread=0.35, thumb_rotation=0.9, c0=0.075, c_joint=4e-5,
+    project_params=dict(squeeze=0.02, palm_gap=0.012, spread=0.2, thumb_rotation=0.9, c0=0.075, c_joint=4e-5,
                         settle_speed=0.05, pace_floor=1.0, final_hold=2.0),  # fmt: skip
     project_sources={
         "c0": "closure pace (benchmarks/tuning/power_sphere_pace.toml, 168 held-out cases): 142/168 held in 9.2 s "
@@ -52,7 +52,13 @@ ENTRY = GraspType(
         "squeeze": "held-out 6 and 8 cm spheres, smaller and displaced: 16/22 held at 20 mm, 10 at 15 mm, "
         "14 at 25-30 mm",
         "palm_gap": "held-out 6 and 8 cm templates: 28/28 size and pose cases held against 24/28 at 15 mm",
-        "spread": "with centre_x and thumb_rotation, held-out 6/6.5/7.5/8 cm templates: 27/28 held against 21/28",
+        "spread": "stop 27, held-out searches benchmarks/tuning/power_sphere_spread*.toml (the 168 cases under lift "
+        "and shake6, the 96 farther ones): 0.2 rad held 311 of 432 against 304 at the earlier 0.35 (lift 139 "
+        "against 141, shake6 127 against 121); 0.15 rad and less held up to 321 but let the closure push the free "
+        "matched 5 and 7 cm spheres out of the hand (benchmarks/closure_displacement.py), so the closest spread "
+        "that keeps them was taken; payload at friction 0.7 (benchmarks/payload.py --held-out): 6 / 8 cm spheres "
+        "0.8 / 0.6 kg against 0.6 / 0.3 kg. Before: with centre_x and thumb_rotation, held-out 6/6.5/7.5/8 cm "
+        "templates: 27/28 held against 21/28 at 0.35",
         "thumb_rotation": "with centre_x and spread (same held-out search)",
     },
     sweep=SweepConfig(
