@@ -32,7 +32,7 @@ import vmgrasp
 from vmgrasp.atomic import write_text_atomic
 from vmgrasp.objects import EverydayObject, load
 from vmgrasp.sweeps.object_run import Jitter, run_object_trials
-from vmgrasp.sweeps.placement import PlacementRules
+from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
 
 BALLS = (0.05, 0.06, 0.07, 0.08, 0.085, 0.09, 0.095, 0.10, 0.105, 0.11)
 """[m] the synthetic balls' diameters."""
@@ -56,15 +56,23 @@ def ball(folder: Path, diameter: float) -> Path:
     return path
 
 
-def score(objects: list[EverydayObject], candidates: dict[str, PlacementRules], workers: int) -> dict[str, list[int]]:
+def score(
+    objects: list[EverydayObject],
+    candidates: dict[str, PlacementRules | PlanSettings],
+    workers: int,
+) -> dict[str, list[int]]:
     """Each candidate's successful trials per object, as in ``vmgrasp objects run`` (placed
     and planned once, executed at the nominal placement and 4 jittered ones, seed 0, lift);
-    progress on stderr. Shared with benchmarks/tune_lying_cylinder.py."""
+    a candidate is placement rules or planning settings (the other at its default);
+    progress on stderr. Shared with benchmarks/tune_lying_cylinder.py and tune_thumb_sync.py."""
     table: dict[str, list[int]] = {}
-    for name, rules in candidates.items():
+    for name, choice in candidates.items():
+        rules = choice if isinstance(choice, PlacementRules) else None
+        settings = choice if isinstance(choice, PlanSettings) else None
         row = []
         for obj in objects:
-            _, trials = run_object_trials(obj, protocol="lift", jitter=Jitter(), seed=0, workers=workers, rules=rules)
+            _, trials = run_object_trials(obj, protocol="lift", jitter=Jitter(), seed=0, workers=workers, rules=rules,
+                                          settings=settings)  # fmt: skip
             row.append(sum(o.success for _, o in trials))
         table[name] = row
         print(f"{name}: {sum(row)} of {5 * len(objects)}  {row}", file=sys.stderr, flush=True)

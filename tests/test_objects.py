@@ -153,6 +153,25 @@ def test_user_meshes_are_grasped_like_shipped_ones(tmp_path):
         assert result.success, (path, result.outcome.reason)
 
 
+def test_a_large_ball_on_a_table_is_held_when_the_thumb_arrives_with_the_fingers(tmp_path):
+    """A 10 cm ball (a user's mesh) taken from above: with the thumb retimed to arrive with the
+    other fingers (the power sphere's thumb_sync 1) it is lifted; with the planning
+    simulation's own timing the thumb reaches it about 1.4 s before them and it stays on the
+    table (measured, stop 28: benchmarks/tune_thumb_sync.py, 5 of 5 trials against 0 of 5)."""
+    import vmgrasp
+    from vmgrasp.sweeps.placement import PlanSettings
+
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=0.05)
+    ball.apply_translation((0, 0, 0.05))
+    path = tmp_path / "ball.stl"
+    ball.export(path)
+    synced = vmgrasp.grasp_object(path)
+    assert synced.template.kind == "sphere" and synced.plan.params.thumb_sync == 1.0
+    assert synced.success, synced.outcome.reason
+    early = vmgrasp.grasp_object(path, settings=PlanSettings(overrides={"power_sphere": {"thumb_sync": 0.0}}))
+    assert early.outcome.status == "failure" and "rose" in early.outcome.reason
+
+
 def test_an_object_too_large_for_the_hand_is_judged_not_refused():
     import vmgrasp
 

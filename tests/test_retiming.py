@@ -1,5 +1,6 @@
 """Retiming a plan (vmgrasp.retiming): the same postures at scaled times."""
 
+import dataclasses
 import json
 import re
 import subprocess
@@ -11,7 +12,7 @@ import pytest
 import vmgrasp
 from vmgrasp.errors import ParameterError
 from vmgrasp.plan_file import Plan
-from vmgrasp.retiming import paced, paced_times
+from vmgrasp.retiming import paced, paced_times, thumb_synced
 
 
 @pytest.fixture(scope="module")
@@ -99,8 +100,9 @@ def test_a_paced_plan_keeps_its_postures_and_moves_its_times(plan):
 
 def test_the_planner_paces_its_plan_and_reports_the_simulated_time():
     template = vmgrasp.Sphere(diameter=0.07)
-    own = vmgrasp.plan(template, overrides={"pace_floor": 0.0, "final_hold": 0.0})
-    fast = vmgrasp.plan(template, overrides={"pace_floor": 0.75, "final_hold": 0.0})
+    # the thumb's timing as simulated (its sync warps its time over the plan's duration)
+    own = vmgrasp.plan(template, overrides={"pace_floor": 0.0, "final_hold": 0.0, "thumb_sync": 0.0})
+    fast = vmgrasp.plan(template, overrides={"pace_floor": 0.75, "final_hold": 0.0, "thumb_sync": 0.0})
     # the same simulation, the same postures; only the plan's times differ
     np.testing.assert_array_equal(fast.q, own.q)
     assert fast.diagnostics.steps == own.diagnostics.steps
@@ -111,17 +113,19 @@ def test_the_planner_paces_its_plan_and_reports_the_simulated_time():
     assert own.diagnostics.closure_time > 8.0 and fast.diagnostics.closure_time < 5.0
     with pytest.raises(ParameterError, match="pace_floor"):
         vmgrasp.plan(template, overrides={"pace_floor": -1.0})
-    # the power sphere's defaults: paced at 1 rad/s, then the final posture held 2 s
+    # the power sphere's defaults: paced at 1 rad/s, then the final posture held 2 s (and the
+    # thumb synced with the fingers: only its columns differ)
     default = vmgrasp.plan(template)
-    np.testing.assert_array_equal(default.q[: len(own.q)], own.q)
+    fingers = [i for i, n in enumerate(own.joint_names) if not n.startswith("rh_TH")]
+    np.testing.assert_array_equal(default.q[: len(own.q), fingers], own.q[:, fingers])
     expected = paced_times(own.times, own.q, 1.0)[-1] + 2.0
     assert default.times[-1] == pytest.approx(expected) and 4.0 < expected < 5.0
 
 
 def test_the_final_hold_appends_the_final_posture():
     template = vmgrasp.Sphere(diameter=0.07)
-    own = vmgrasp.plan(template, overrides={"pace_floor": 1.0, "final_hold": 0.0})
-    held = vmgrasp.plan(template, overrides={"pace_floor": 1.0, "final_hold": 0.255})
+    own = vmgrasp.plan(template, overrides={"pace_floor": 1.0, "final_hold": 0.0, "thumb_sync": 0.0})
+    held = vmgrasp.plan(template, overrides={"pace_floor": 1.0, "final_hold": 0.255, "thumb_sync": 0.0})
     # 0.255 s at 100 Hz: 26 more samples, 10 ms apart, the last one cut to end at +0.255 s
     n = len(own.times)
     assert len(held.times) == n + 26
@@ -145,3 +149,66 @@ def test_the_plan_command_reports_the_plan_s_and_the_simulation_s_time():
     text = subprocess.run([sys.executable, "-m", "vmgrasp", "plan", "sphere", "--diameter", "0.07"],
                           capture_output=True, text=True, timeout=300).stdout  # fmt: skip
     assert re.search(r"closure: 4\.\d\d s \(10\.\d\d s simulated\)", text), text
+
+
+def _ramps(plan, arrival):
+    """``plan`` with every joint at q = t (a ramp, so a joint's value is its source time) and
+    the given arrival times."""
+    q = np.repeat(plan.times[:, None], plan.q.shape[1], axis=1)
+    diagnostics = dataclasses.replace(plan.diagnostics, arrival_time=arrival)
+    return dataclasses.replace(plan, q=q, diagnostics=diagnostics)
+
+
+def test_the_thumb_sync_warps_the_thumb_s_time_alone_by_hand(plan):
+    end = float(plan.times[-1])  # the 2 cm pinch: about 2.9 s; times below in tenths of it
+    u = end / 10
+    ramps = _ramps(plan, {"rh_att_thdistal": 1 * u, "rh_att_thmiddle": 1.4 * u, "rh_att_ffdistal": 3 * u,
+                          "rh_att_mfdistal": 3.5 * u, "rh_att_rfdistal": None})  # fmt: skip
+    thumb = [i for i, n in enumerate(plan.joint_names) if n.startswith("rh_TH")]
+    others = [i for i, n in enumerate(plan.joint_names) if not n.startswith("rh_TH")]
+    assert len(thumb) == 5
+    for share, arrives in ((1.0, 3 * u), (0.5, 2 * u)):
+        synced = thumb_synced(ramps, share)
+        # at each sample the thumb is where it was at its source time: 0 -> 0, 'arrives' -> its
+        # arrival u, the end -> the end, linear between (a ramp's value is its time)
+        source = np.interp(plan.times, [0.0, arrives, end], [0.0, u, end])
+        assert source[len(source) // 5] < plan.times[len(source) // 5]  # slowed at first
+        for j in thumb:
+            np.testing.assert_allclose(synced.q[:, j], source, rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(synced.q[:, others], ramps.q[:, others])
+        np.testing.assert_array_equal(synced.q[-1], ramps.q[-1])  # the same final posture
+        np.testing.assert_array_equal(synced.times, ramps.times)  # the same duration
+        a = synced.diagnostics.arrival_time
+        assert a["rh_att_thdistal"] == pytest.approx(arrives)
+        assert a["rh_att_thmiddle"] == pytest.approx(np.interp(1.4 * u, [0, u, end], [0, arrives, end]))
+        assert (a["rh_att_ffdistal"], a["rh_att_mfdistal"], a["rh_att_rfdistal"]) == (3 * u, 3.5 * u, None)
+
+
+def test_the_thumb_sync_leaves_a_plan_whose_thumb_does_not_lead(plan):
+    for arrival in ({"rh_att_thdistal": 3.0, "rh_att_ffdistal": 1.0}, {"rh_att_thdistal": None, "rh_att_ffdistal": 1.0},
+                    {"rh_att_thdistal": 1.0, "rh_att_ffdistal": None}):  # fmt: skip
+        ramps = _ramps(plan, arrival)
+        assert thumb_synced(ramps, 1.0) is ramps
+    with pytest.raises(ParameterError, match="thumb_sync must be a share from 0 to 1"):
+        thumb_synced(plan, 1.5)
+    with pytest.raises(ParameterError, match=r"thumb_sync=1.5 is out of range \[0.0, 1.0\]"):
+        vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"thumb_sync": 1.5})
+
+
+def test_the_planner_syncs_the_power_sphere_s_thumb_with_its_fingers():
+    """On the 7 cm power sphere the simulated thumb arrives about 1.4 s before the fingers;
+    thumb_sync 1 commands it to arrive with the first of them, and nothing else changes."""
+    early = vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"thumb_sync": 0.0})
+    synced = vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"thumb_sync": 1.0})
+
+    def leads(p):
+        a = p.diagnostics.arrival_time
+        th = min(t for s, t in a.items() if s.startswith("rh_att_th") and t is not None)
+        return min(t for s, t in a.items() if not s.startswith("rh_att_th") and t is not None) - th
+
+    assert leads(early) > 1.0
+    assert leads(synced) == pytest.approx(0.0, abs=1e-9)
+    np.testing.assert_array_equal(synced.times, early.times)
+    np.testing.assert_array_equal(synced.q[-1], early.q[-1])
+    fingers = [i for i, n in enumerate(early.joint_names) if not n.startswith("rh_TH")]
+    np.testing.assert_array_equal(synced.q[:, fingers], early.q[:, fingers])

@@ -78,6 +78,11 @@ class Params:
         0.0, "s", "the closure's plan ends by holding its final posture this long, at sample_rate "
         "(time for the hand's servos to reach it after a paced closure)", hi=10.0
     )
+    thumb_sync: float = _p(
+        0.0, "-", "share of the lead of the thumb's first arrival over the other fingers' that the "
+        "thumb's commands are retimed to take back (0: the planning simulation's timing; 1: the thumb "
+        "reaches the template with the first finger; same path, same final posture)", hi=1.0
+    )
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

@@ -1,6 +1,6 @@
 """Retiming a plan for execution: the same path q(s), run over another duration.
 
-Two retimings, both of which keep every posture of the path and its final posture:
+Three retimings, all of which keep every posture of the path and its final posture:
 
 - :func:`paced` (the planner's ``Params.pace_floor``): a stretch of the plan where every
   joint moves slower than a floor speed is run at that speed, the rest as planned. The
@@ -9,6 +9,12 @@ Two retimings, both of which keep every posture of the path and its final postur
   that creep faster without cutting it short, which a faster settle rule would. The
   planner then appends a hold of the final posture (``Params.final_hold``), the time the
   position servos need to reach a posture commanded sooner.
+- :func:`thumb_synced` (the planner's ``Params.thumb_sync``): the thumb's joints alone are
+  retimed so that it reaches the template when the first of the other fingers does. In
+  the power sphere's planning simulation the thumb, which starts nearest the ball, arrives
+  about 1.2-1.9 s before them (0.3-0.8 s against 1.5-2.7 s); executed, it then pushes a
+  ball that nothing else holds yet (on a table, a small ball is flicked away). The paper's
+  principle is that the fingers reach the surface nearly together.
 - :func:`retimed` (``--duration``): uniform time scaling; each posture is reached at
   ``t * duration / T`` instead of ``t`` (``T`` the plan's own duration), so a real hand can
   run a closure faster or slower than it was planned.
@@ -95,6 +101,56 @@ def paced(plan: Plan, floor: float) -> Plan:
         ParameterError: a negative or non-finite floor.
     """
     return _with_times(plan, paced_times(plan.times, plan.q, floor))
+
+
+THUMB = "rh_TH"
+"""Prefix of the thumb's joint names."""
+THUMB_SITE = "rh_att_th"
+"""Prefix of the thumb's attracted points (Diagnostics.arrival_time keys)."""
+
+
+def thumb_synced(plan: Plan, share: float) -> Plan:
+    """The plan with the thumb's commands retimed to arrive with the other fingers.
+
+    ``t_th`` is the thumb's first arrival (its earliest attracted point's, from the
+    diagnostics), ``t_f`` the other fingers' first. The thumb then runs the path it ran
+    over [0, t_th] over [0, t_a], with ``t_a = t_th + share * (t_f - t_th)``, and the rest
+    of its path, to its final posture, over [t_a, T] (``T`` the plan's end): a piecewise
+    linear warp of its time, so every thumb posture is still commanded, in order, and the
+    other joints and the duration are unchanged. The thumb's arrival times move with it.
+    Unchanged when ``share`` is 0, when the thumb does not lead, or when it or no other
+    finger arrived.
+
+    Args:
+        plan: the plan.
+        share: [0, 1] how much of the thumb's lead to take back (1: it arrives at ``t_f``).
+
+    Raises:
+        ParameterError: ``share`` outside [0, 1].
+    """
+    if not math.isfinite(share) or not 0.0 <= share <= 1.0:
+        raise ParameterError(f"thumb_sync must be a share from 0 to 1, got {share!r}")
+    arrival = plan.diagnostics.arrival_time
+    thumb = [t for site, t in arrival.items() if site.startswith(THUMB_SITE) and t is not None]
+    others = [t for site, t in arrival.items() if not site.startswith(THUMB_SITE) and t is not None]
+    end = float(plan.times[-1])
+    if share == 0 or not thumb or not others or min(thumb) >= min(others) or min(others) >= end:
+        return plan
+    t_th, t_f = min(thumb), min(others)
+    t_a = t_th + share * (t_f - t_th)
+    # the thumb's source time at each plan time: (0, 0), (t_a, t_th), (end, end)
+    source = np.interp(plan.times, [0.0, t_a, end], [0.0, t_th, end])
+    q = plan.q.copy()
+    for column, name in enumerate(plan.joint_names):
+        if name.startswith(THUMB):
+            q[:, column] = np.interp(source, plan.times, plan.q[:, column])
+    moved = {
+        site: float(np.interp(t, [0.0, t_th, end], [0.0, t_a, end])) if site.startswith(THUMB_SITE) and t is not None
+        else t
+        for site, t in arrival.items()
+    }
+    diagnostics = dataclasses.replace(plan.diagnostics, arrival_time=moved)
+    return dataclasses.replace(plan, q=q, diagnostics=diagnostics)
 
 
 def _with_times(plan: Plan, times: np.ndarray) -> Plan:

@@ -36,7 +36,7 @@ ENTRY = GraspType(
     pregrasp=PowerSpherePregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.0, beta=0.1, c0=0.15, c1=0.2, d=0.01),
     project_params=dict(squeeze=0.02, palm_gap=0.012, spread=0.2, thumb_rotation=0.9, c0=0.075, c_joint=4e-5,
-                        settle_speed=0.05, pace_floor=1.0, final_hold=2.0),  # fmt: skip
+                        settle_speed=0.05, pace_floor=1.0, final_hold=2.0, thumb_sync=1.0),  # fmt: skip
     project_sources={
         "c0": "closure pace (benchmarks/tuning/power_sphere_pace.toml, 168 held-out cases): 142/168 held in 9.2 s "
         "mean simulated closure against 132/168 in 20.0 s with the paper's 0.15 N*s/m and the earlier c_joint 1e-4, "
@@ -60,6 +60,14 @@ ENTRY = GraspType(
         "0.8 / 0.6 kg against 0.6 / 0.3 kg. Before: with centre_x and thumb_rotation, held-out 6/6.5/7.5/8 cm "
         "templates: 27/28 held against 21/28 at 0.35",
         "thumb_rotation": "with centre_x and spread (same held-out search)",
+        "thumb_sync": "stop 28: the simulated thumb reaches the ball 1.2-1.9 s before the other fingers and, "
+        "executed, pushes a ball that nothing else holds yet; retimed to arrive with the first of them "
+        "(vmgrasp.retiming.thumb_synced), the free matched 5 / 7 / 9 cm spheres end 1.3 / 0.8 / 0.5 cm from "
+        "their start (the 9 cm was pushed 34 cm out of the hand) and synthetic balls on a table "
+        "(3.5-11 cm, 65 trials) are held in 52 trials against 33; the objects' tuning subset 10/20, 49/100 "
+        "against 9/20, 44/100 (0.5: 10/20, 50/100, synthetic balls 42); the bead-stand held-out searches "
+        "benchmarks/tuning/power_sphere_sync*.toml 305 of 432 against 311 (0.5: 306, 0.8: 302); held-out "
+        "payload at friction 0.7 / 1.0, 8 cm sphere: 0.8 / 1.0 kg against 0.6 / 0.8",
     },
     sweep=SweepConfig(
         shaping_size="diameter",

@@ -24,7 +24,7 @@ from vmgrasp.plan_file import PLANNERS, Plan
 from vmgrasp.planning.callback import virtual_forces_installed
 from vmgrasp.planning.coupled_model import CoupledModel, build_coupled_model
 from vmgrasp.planning.measure import ARRIVAL_GAP, compute_diagnostics
-from vmgrasp.retiming import paced_times
+from vmgrasp.retiming import paced_times, thumb_synced
 from vmgrasp.templates import Template
 from vmgrasp.trajectory import Trajectory
 
@@ -201,7 +201,7 @@ def plan_run(
         )
     _check_reached(diagnostics)
     diagnostics = diagnostics.with_compute_time(time.perf_counter() - start)
-    run = PlanningRun(coupled.to_plan(traj, diagnostics), coupled, traj)
+    run = PlanningRun(thumb_synced(coupled.to_plan(traj, diagnostics), params.thumb_sync), coupled, traj)
     if planner == "interp":
         from vmgrasp.planning.interp import interpolated
 
