@@ -49,12 +49,20 @@ def _with_fit(base: PipelineSettings, **changes) -> PipelineSettings:
 
 def _fit(**changes) -> PipelineSettings:
     # (the hull's centre of mass 1 cm behind an edge, as these were compared)
-    return _with_fit(PipelineSettings(com_cell=0.0, seen_com_margin=0.01), **changes)
+    base = PipelineSettings(com_cell=0.0, seen_com_margin=0.01, seen_com_fallbacks=())
+    return _with_fit(base, **{"seen_width_margin": -1.0, **changes})
 
 
 def _today(**changes) -> PipelineSettings:
     """Today's pipeline settings with these changes of the cloud fit's."""
     return _with_fit(PipelineSettings(), **changes)
+
+
+def _com(cell: float, margin: float) -> PipelineSettings:
+    """The perceived centre of mass from columns ``cell`` wide (0: the hull's), ``margin`` behind an
+    edge, no smaller margin after it (as these were compared)."""
+    return _with_fit(PipelineSettings(com_cell=cell, seen_com_margin=margin, seen_com_fallbacks=()),
+                     seen_width_margin=-1.0)
 
 
 def _field_fit(cell: float) -> PipelineSettings:
@@ -79,15 +87,14 @@ CANDIDATES = {
     "along the rays, spheres only": _fit(along_rays=("sphere",)),
     # then (along the rays within 3 mm): the perceived object's centre of mass, for a lying handle at a table's
     # edge, from a height field of the cloud instead of the completed cloud's hull's centroid
-    "height-field centre of mass, 5 mm columns": PipelineSettings(com_cell=0.005, seen_com_margin=0.01),
-    "height-field centre of mass, 10 mm columns": PipelineSettings(com_cell=0.01, seen_com_margin=0.01),
+    "height-field centre of mass, 5 mm columns": _com(0.005, 0.01),
+    "height-field centre of mass, 10 mm columns": _com(0.01, 0.01),
     # and the perceived centre of mass kept further behind the edge (one view misplaces a real one by 1-2 cm)
-    "hull centre of mass, 2 cm behind the edge": PipelineSettings(com_cell=0.0, seen_com_margin=0.02),
-    "hull centre of mass, 3 cm behind the edge": PipelineSettings(com_cell=0.0, seen_com_margin=0.03),
-    "height-field centre of mass, 2 cm behind the edge": PipelineSettings(com_cell=0.005, seen_com_margin=0.02),
-    "height-field centre of mass, 3 cm behind the edge (adopted)": PipelineSettings(com_cell=0.005,
-                                                                                     seen_com_margin=0.03),
-    "height-field centre of mass, 4 cm behind the edge": PipelineSettings(com_cell=0.005, seen_com_margin=0.04),
+    "hull centre of mass, 2 cm behind the edge": _com(0.0, 0.02),
+    "hull centre of mass, 3 cm behind the edge": _com(0.0, 0.03),
+    "height-field centre of mass, 2 cm behind the edge": _com(0.005, 0.02),
+    "height-field centre of mass, 3 cm behind the edge": _com(0.005, 0.03),
+    "height-field centre of mass, 4 cm behind the edge": _com(0.005, 0.04),
     # then (stop 22): the templates first fitted to the cloud's height field instead of the completed cloud's
     # convex hull (vmgrasp.perception.height_field: a lying handle stays apart from its head or bowl); 37, 37 and
     # 32 of 90 against 36: a trial, not adopted
@@ -106,6 +113,16 @@ CANDIDATES = {
     # from above first (PipelineSettings.seen_large_sphere = 1.0)
     "seen large spheres tilted first (the objects' rule)": PipelineSettings(
         seen_large_sphere=PlacementRules().large_sphere),
+    # then (stop 29): after every edge with the perceived centre of mass 3 cm behind it, the same with it 1 cm
+    # behind (the everyday objects' and the ground truth's margin): a short lying handle (the 11.6 cm marker, a
+    # generated 2 x 11 cm rod) has no grasp on its held part 3 cm behind, and none on the table
+    "3 cm behind the edge, then 1 cm": _today(seen_width_margin=-1.0),
+    # then (stop 29): the hull caps a cylinder's circle only where the circle is wider than the held band's
+    # seen width across the view (a tapering bottle whose top is not seen whole has a hull thinner than its body:
+    # a 6 cm bottle's circle fitted 6.0 cm, capped to the hull's 4.6-5.0 cm)
+    "circle capped only beyond the seen width, 0 mm": _today(seen_width_margin=0.0),
+    "circle capped only beyond the seen width, 5 mm (adopted)": PipelineSettings(),
+    "circle capped only beyond the seen width, 10 mm": _today(seen_width_margin=0.01),
 }
 
 
@@ -128,6 +145,9 @@ SHAPES = {
     "can_6.5x12cm": ("cylinder", (0.065, 0.12), "can"),
     "bottle_5x15cm": ("cylinder", (0.05, 0.15), "bottle"),
     "rod_4x12cm_lying": ("rod", (0.04, 0.12), "tool"),
+    "rod_2x11cm_lying": ("rod", (0.02, 0.11), "tool"),
+    "rod_2.5x13cm_lying": ("rod", (0.025, 0.13), "tool"),
+    "bottle_6x14cm_tapered": ("tapered", (0.06, 0.14), "bottle"),
 }
 """Synthetic shapes, generated (never reported): round objects that are not balls, and the
 kinds a sphere rule must not take (`--set shapes`)."""
@@ -142,6 +162,10 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
         if shape == "ellipsoid":
             mesh = trimesh.creation.icosphere(subdivisions=3)
             mesh.apply_scale(np.asarray(sizes) / 2)
+        elif shape == "tapered":  # a bottle: its body, a shoulder tapering over the top 30 %, a 2.5 cm neck
+            r, h = sizes[0] / 2, sizes[1]
+            profile = [(0.0, 0.0), (r, 0.0), (r, 0.65 * h), (0.0125, 0.92 * h), (0.0125, h), (0.0, h)]
+            mesh = trimesh.creation.revolve(np.array(profile), sections=48)
         else:
             mesh = trimesh.creation.cylinder(radius=sizes[0] / 2, height=sizes[1], sections=48)
             if shape == "rod":

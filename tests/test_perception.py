@@ -243,6 +243,52 @@ def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
         CloudFitSettings(along_rays=True)
 
 
+def _upright_revolved(rng, profile, squash=1.0, n=40000):
+    """Points on a surface of revolution about the vertical (``profile``: (radius, z) corners [m],
+    bottom to top), its y squashed by ``squash`` (an oval section), with their normals."""
+    r_z = np.asarray(profile, dtype=float)
+    seg = np.diff(r_z, axis=0)
+    lengths = np.linalg.norm(seg, axis=1)
+    k = rng.choice(len(seg), n, p=lengths / lengths.sum())
+    t = rng.uniform(0, 1, n)
+    radius, z = (r_z[k] + t[:, None] * seg[k]).T
+    theta = rng.uniform(0, 2 * np.pi, n)
+    pts = np.column_stack([radius * np.cos(theta), squash * radius * np.sin(theta), z])
+    # the normal of the profile's segment, (dz, -dr) in (r, z), turned about the axis; y squashed back
+    nr, nz = seg[k, 1], -seg[k, 0]
+    normals = np.column_stack([nr * np.cos(theta), nr * np.sin(theta) / squash, nz])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    return pts, normals
+
+
+def test_the_hull_caps_a_cylinder_s_circle_only_beyond_its_seen_width():
+    """Hand-set answers. A 6 cm bottle whose shoulder tapers to a 2.5 cm neck, seen from the
+    camera at 45 deg: its top is not seen whole, so the completed hull's section is thinner
+    than the body; the circle fitted along the rays is the body's 6 cm, within the 6 cm the
+    silhouette spans across the view, and is kept. Capped whenever it is wider than the hull
+    (the rule before), the bottle came out more than 5 mm thin. A flattened bottle (9.7 x
+    5.8 cm, its wide face to the camera) still gives way to the hull: its wide face's circle
+    is far wider than the 9.7 cm the view spans."""
+    rng = np.random.default_rng(11)
+    bottle = [(0.0, 0.0), (0.03, 0.0), (0.03, 0.091), (0.0125, 0.129), (0.0125, 0.14), (0.0, 0.14)]
+    pts, normals = _upright_revolved(rng, bottle)
+    seen = _noisy_along_rays(_seen(pts, normals), rng, sigma=0.001)
+    kept = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA).fit.best
+    capped = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA,
+                       settings=CloudFitSettings(seen_width_margin=-1.0)).fit.best  # fmt: skip
+    assert kept.sizes["diameter"] == pytest.approx(0.06, abs=0.003)
+    assert capped.sizes["diameter"] < 0.06 - 0.005
+    # the oval: 9.7 cm along y (across the view from -x), 5.8 cm along x (towards the camera)
+    oval = [(0.0, 0.0), (0.029, 0.0), (0.029, 0.14), (0.0, 0.14)]
+    pts, normals = _upright_revolved(rng, oval, squash=0.0485 / 0.029)
+    seen = _noisy_along_rays(_seen(pts, normals), rng, sigma=0.001)
+    flat = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA).fit.best
+    assert flat.sizes["diameter"] < 0.085  # the hull's section, not the wide face's circle (over 10 cm)
+    with_rule_off = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA,
+                              settings=CloudFitSettings(hull_caps_circle=False)).fit.best  # fmt: skip
+    assert with_rule_off.sizes["diameter"] > 0.1
+
+
 def _lying_spheroid(rng, yaw_deg, semi=(0.052, 0.033, 0.033), centre=(0.01, 0.02, 0.033)):
     """The seen half of a prolate spheroid (a pear's 10.4 x 6.6 x 6.6 cm) lying on the table,
     its long axis turned ``yaw_deg`` from the camera's line of sight, noisy along the rays."""
@@ -263,10 +309,11 @@ def test_a_sphere_resting_on_the_table_and_the_visible_surface_s_choice_of_kind(
     sight, the visible surface lies nearer a sphere than the hull's first candidate, a
     cylinder (5.2 mm RMS against 4.6 free), so with ``sphere_margin`` 0 the sphere goes first;
     with the axis along the line of sight the cylinder fits better (3.7 against 4.2 mm) and
-    stays first; a ball stays a ball, its size within 1 mm."""
+    stays first; a ball stays a ball, its size within 1 mm. (The cylinder's circle capped by
+    the hull wherever wider, as when these options were compared: ``seen_width_margin`` -1.)"""
     rng = np.random.default_rng(7)
-    resting = CloudFitSettings(sphere_on_table=True, sphere_margin=0.0)
-    free = CloudFitSettings(sphere_on_table=False, sphere_margin=-1.0)
+    resting = CloudFitSettings(sphere_on_table=True, sphere_margin=0.0, seen_width_margin=-1.0)
+    free = CloudFitSettings(sphere_on_table=False, sphere_margin=-1.0, seen_width_margin=-1.0)
     across = _seg(_lying_spheroid(rng, 90.0))  # (the camera looks along +x)
     assert fit_cloud(across, settings=free, viewpoint=CAMERA).fit.best.kind == "cylinder"
     chosen = fit_cloud(across, settings=resting, viewpoint=CAMERA).fit.best

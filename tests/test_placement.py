@@ -328,3 +328,21 @@ def test_at_a_tables_edge_the_thumb_closes_on_the_part_resting_on_the_table(tmp_
     outwards = vmgrasp.grasp_object(path, rules=PlacementRules(lying_thumb_inward=False))
     assert outwards.placement.template.pose.rotation[:2, 2] @ np.asarray(outwards.placement.support.outward) > 0.99
     assert not outwards.success and outwards.outcome.height_gained < -0.2
+
+
+def test_a_short_handle_takes_a_smaller_mass_margin_when_the_larger_leaves_no_grasp_on_it(tmp_path):
+    # a 2 cm rod 12 cm long: with its centre of mass 3 cm behind the edge, the grasp 4.5 cm
+    # beyond the edge would lie 7.5 cm from the middle, off the 6 cm half of the held part
+    path = _lying_cylinder(tmp_path / "marker.stl", 0.02, 0.12)
+    obj = vmgrasp.objects.load(path)
+    fit = vmgrasp.fit_template(obj.mesh())
+    wide = vmgrasp.place(fit, obj.real_object(), rules=PlacementRules(com_margin=0.03))
+    assert wide.support is None and not wide.approach.startswith("table edge")
+    rules = PlacementRules(com_margin=0.03, com_margin_fallbacks=(0.01,))
+    placement = vmgrasp.place(fit, obj.real_object(), rules=rules)
+    assert placement.approach.startswith("table edge, above")
+    edge, out = np.asarray(placement.support.point), np.asarray(placement.support.outward)
+    assert (np.zeros(2) - edge) @ out == pytest.approx(-0.01, abs=1e-3)  # the middle 1 cm behind the edge
+    grasp = np.asarray(placement.template.pose.position[:2])
+    assert (grasp - edge) @ out == pytest.approx(0.045, abs=1e-3)  # the grasp 4.5 cm beyond it
+    assert vmgrasp.grasp_object(path, rules=rules).success

@@ -94,6 +94,12 @@ class CloudFitSettings:
             shadows along each of its axes, and at 100 minus it.
         hull_caps_circle: a cylinder's circle wider than the hull's section gives way to
             the hull's (False: the circle always; chosen in benchmarks/tune_pipeline.py).
+        seen_width_margin: [m] given the camera's position, the hull caps the circle only
+            where the circle is wider than the held band's seen width across the view by
+            more than this (negative: every wider circle is capped). A round section's
+            silhouette across the view is seen whole, so it bounds the diameter; the hull's
+            section lacks the unseen back, and a tapering bottle whose top is not seen
+            whole has a hull thinner than its body (chosen in benchmarks/tune_pipeline.py).
         sphere_rms: [m] a graspable sphere fitting the visible points within this RMS
             distance is chosen whatever the hull's ranking (0: never; about the depth noise).
         shell: [m] the radius is the median distance of the band's points within this of
@@ -134,6 +140,7 @@ class CloudFitSettings:
     field_cell: float = 0.004
     sphere_on_table: bool = False
     sphere_margin: float = -1.0
+    seen_width_margin: float = 0.005
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
@@ -297,7 +304,10 @@ def _refined(
                                                          radius, s)  # fmt: skip
         if not refitted and np.count_nonzero(shell) >= s.min_points:
             radius = float(np.median(dist[shell]))  # the silhouette's farthest points carry the noise's tail
-        if radius <= c.sizes["diameter"] / 2 or not s.hull_caps_circle:
+        keep = radius <= c.sizes["diameter"] / 2 or not s.hull_caps_circle
+        if not keep and view is not None and s.seen_width_margin >= 0:
+            keep = 2 * radius <= _seen_width(flat, view - centre, u, v) + s.seen_width_margin
+        if keep:
             centre = centre + cu * u + cv * v
         else:  # a flattened section seen across its wide face: the hull's section is nearer its thickness
             radius = c.sizes["diameter"] / 2
@@ -318,6 +328,18 @@ def _refined(
         sizes = {"width": 2 * half[0], "length": 2 * half[1], "thickness": 2 * half[2]}
     rms = float(np.sqrt(np.mean(res**2))) if len(res) else 0.0
     return make_candidate(c.kind, sizes, centre, rot, c.score, rms, c.coverage, why)
+
+
+def _seen_width(flat: np.ndarray, to_view: np.ndarray, u: np.ndarray, v: np.ndarray) -> float:
+    """[m] the extent of section points ``flat`` (in the section's (u, v) coordinates) across
+    the direction to the camera ``to_view`` (projected onto the section plane), between the
+    0.5th and 99.5th percentiles: the silhouette's width, which one view sees whole."""
+    look = np.array([to_view @ u, to_view @ v])
+    if np.linalg.norm(look) < 1e-9:  # looking along the axis: the whole section is seen
+        return float(np.ptp(flat, axis=0).max())
+    across = np.array([-look[1], look[0]]) / np.linalg.norm(look)
+    lo, hi = np.percentile(flat @ across, [0.5, 99.5])
+    return float(hi - lo)
 
 
 def _silhouette(xy: np.ndarray, centre: np.ndarray, bins: int) -> np.ndarray:

@@ -13,7 +13,8 @@ Nothing passes from the simulator's ground truth to the planner but what the cam
 5. **Placement** (vmgrasp.sweeps.placement) on the *perceived* object: the convex hull of
    the completed cloud, on the perceived table, and its centre of mass from a height field
    of the cloud (vmgrasp.perception.seen_mass), kept ``seen_com_margin`` behind a table's
-   edge. Its clearance checks are the robot's own, against what it believes is there.
+   edge (then ``seen_com_fallbacks``, where the held part is too short for it). Its
+   clearance checks are the robot's own, against what it believes is there.
 6. **Plan** on the fitted template.
 7. **Reach** (vmgrasp.execution.reach) in the real world: the open hand carried from
    ``reach.distance`` away to the pre-grasp; a collision with the real object or table
@@ -88,6 +89,11 @@ class PipelineSettings:
             stays (the placement rule's ``com_margin`` for what the camera saw; the ground
             truth keeps ``rules.com_margin``): one view misplaces a real object's centre of
             mass by a centimetre or two (chosen in benchmarks/tune_pipeline.py).
+        seen_com_fallbacks: [m] smaller margins for what the camera saw, tried after every
+            edge at ``seen_com_margin`` (the placement rule's ``com_margin_fallbacks``): a
+            short lying handle (a 12 cm marker) has no grasp on its held part with its
+            centre of mass 3 cm behind the edge, and on the table the fingers cannot get
+            under it; 0.01: the everyday objects' margin, as the ground truth uses.
         seen_large_sphere: [m] the placement rule's ``large_sphere`` for what the camera
             saw (the ground truth keeps ``rules.large_sphere``): one view fits a cup or a
             mug as a sphere of 8.5-9.5 cm, which the hand holds more often from straight
@@ -109,6 +115,7 @@ class PipelineSettings:
     ground_truth: bool = False
     com_cell: float = 0.005
     seen_com_margin: float = 0.03
+    seen_com_fallbacks: tuple[float, ...] = (0.01,)
     seen_large_sphere: float = 1.0
 
 
@@ -327,7 +334,8 @@ def run_trial_traced(
             trimesh.Trimesh(fit.hull_vertices, fit.hull_faces).export(hull_path)
             seen = RealObject(shape=MeshShape(pieces=(str(hull_path),)), friction=s.friction)
             com = seen_centre_of_mass(seg, s.com_cell) if s.com_cell > 0 else None
-            rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin, large_sphere=s.seen_large_sphere)
+            rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin, large_sphere=s.seen_large_sphere,
+                                        com_margin_fallbacks=s.seen_com_fallbacks)  # fmt: skip
             placement = place(fit.fit, seen, kind=kind, rules=rules, settings=s.plan, com=com)
     lap("placement")
     if placement is not None:

@@ -25,7 +25,8 @@ object (no per-object table):
      there (no end whose footprint would leave it tipping over the edge),
      the grasp ``lying_overhangs`` beyond it along the held part, from above, tilted about
      the axis in steps, either end overhanging, the thumb towards the table first
-     (``lying_thumb_inward``), then towards the overhanging end; then on the table, from
+     (``lying_thumb_inward``), then towards the overhanging end (and again with the centre
+     of mass each of ``com_margin_fallbacks`` behind the edge); then on the table, from
      above, tilted in the same steps, the grasp first moved ``lying_shift`` along the axis
      away from the thumb (so that the thumb closes on a short object, not past its end),
      then centred;
@@ -111,6 +112,9 @@ class PlacementRules:
             in order (the fingers' half span and a margin; the grasp stays on the held part).
         com_margin: [m] how far behind the edge the object's centre of mass stays, and how far
             inside what it rests on (its footprint on the table).
+        com_margin_fallbacks: [m] smaller such margins, tried in order after every edge at
+            ``com_margin`` (a short handle whose grasp, ``com_margin`` behind, would leave the
+            held part; empty: none).
         footprint_angle: [deg] the faces of the object's convex hull within this of facing
             straight down are what it rests on (a mesh as shipped rests to within a few degrees).
         cylinder_headings: headings of the side approach around an upright cylinder, evenly spaced.
@@ -151,6 +155,7 @@ class PlacementRules:
     lying_shift: float = 0.05
     lying_overhangs: tuple[float, ...] = (0.045, 0.055, 0.065)
     com_margin: float = 0.01
+    com_margin_fallbacks: tuple[float, ...] = ()
     footprint_angle: float = 5.0
     cylinder_headings: int = 8
     axial_shifts: tuple[float, ...] = (0.0, 0.01, 0.02, 0.03)
@@ -360,13 +365,14 @@ def _lying_edges(
     rules: PlacementRules,
     com: np.ndarray,
     points: np.ndarray,
+    margin: float,
 ) -> Iterator[tuple[str, Template, TableEdge]]:
     """Each from-above approach of ``above`` with either end of the lying cylinder over a
-    table's edge: the edge across the axis ``com_margin`` beyond the centre of mass
+    table's edge: the edge across the axis ``margin`` [m] beyond the centre of mass
     ``com`` [m], the grasp moved along the held part to each of ``lying_overhangs`` beyond
     the edge (skipped where that leaves the held part). An end is skipped when the object
     would not rest on the table: the centre of mass must lie over the footprint's part on
-    the table (:func:`footprint` of the object's vertices ``points`` [m]) by ``com_margin``
+    the table (:func:`footprint` of the object's vertices ``points`` [m]) by ``margin``
     (an object resting on its middle, say, cannot have that middle over the edge)."""
     centre = np.asarray(template.pose.position)
     axis = template.pose.rotation[:, 2]
@@ -377,8 +383,8 @@ def _lying_edges(
     for label, turned, _ in above:
         for sign in (1.0, -1.0):
             out = sign * axis[:2] / flat  # from the table out over the edge, horizontal
-            edge = float((com[:2] - centre[:2]) @ out) + rules.com_margin
-            if not _rests_on_table(low @ out - edge, -rules.com_margin, rules.com_margin):
+            edge = float((com[:2] - centre[:2]) @ out) + margin
+            if not _rests_on_table(low @ out - edge, -margin, margin):
                 continue
             for overhang in rules.lying_overhangs:
                 along = edge + overhang  # the grasp centre's horizontal distance from the held part's centre
@@ -433,9 +439,13 @@ def approaches(
         else:
             above = list(_lying_above(template, rules))
             use_edge = rules.lying_edge and com is not None and template.diameter < rules.lying_edge_diameter
-            edges = list(_lying_edges(template, above, rules, com, points)) if use_edge else []
-            if rules.lying_thumb_inward:  # stable: the thumb towards the table first, in the order above
-                edges.sort(key=lambda e: float(e[1].pose.rotation[:2, 2] @ np.asarray(e[2].outward)) >= 0.0)
+            edges = []
+            margins = dict.fromkeys((rules.com_margin, *rules.com_margin_fallbacks)) if use_edge else {}
+            for margin in margins:
+                group = list(_lying_edges(template, above, rules, com, points, margin))
+                if rules.lying_thumb_inward:  # stable: the thumb towards the table first, in the order above
+                    group.sort(key=lambda e: float(e[1].pose.rotation[:2, 2] @ np.asarray(e[2].outward)) >= 0.0)
+                edges += group
             shift = min(rules.lying_shift, template.height / 2)
             if shift > 0:  # the thumb onto a short object first, then centred
                 above = list(_lying_above(template, rules, shift)) + above
