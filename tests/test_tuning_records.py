@@ -213,7 +213,7 @@ def test_the_pipeline_search_s_synthetic_shapes_have_their_declared_sizes(tmp_pa
         assert mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-12)  # resting on the table
         if shape == "ellipsoid":
             expected = sizes
-        elif shape == "cylinder":
+        elif shape in ("cylinder", "tapered"):
             expected = (sizes[0], sizes[0], sizes[1])
         else:  # a rod lies along x
             expected = (sizes[1], sizes[0], sizes[0])
