@@ -123,6 +123,11 @@ CANDIDATES = {
     "circle capped only beyond the seen width, 0 mm": _today(seen_width_margin=0.0),
     "circle capped only beyond the seen width, 5 mm (adopted)": PipelineSettings(),
     "circle capped only beyond the seen width, 10 mm": _today(seen_width_margin=0.01),
+    # then (stop 29): an upright object's unseen back completed by the mirror image of its front through the
+    # silhouette's plane (a flattened bottle seen from its narrow end is as deep as it is long, not as round);
+    # not adopted (docs/pipeline.md): the plane's depth is not robust, the farthest 10 % of the silhouette's points
+    # instead of their median took the mustard bottle from 4 of 5 to 2
+    "upright objects mirrored": _today(mirror_upright=True),
 }
 
 

@@ -273,7 +273,8 @@ def test_the_hull_caps_a_cylinder_s_circle_only_beyond_its_seen_width():
     bottle = [(0.0, 0.0), (0.03, 0.0), (0.03, 0.091), (0.0125, 0.129), (0.0125, 0.14), (0.0, 0.14)]
     pts, normals = _upright_revolved(rng, bottle)
     seen = _noisy_along_rays(_seen(pts, normals), rng, sigma=0.001)
-    kept = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA).fit.best
+    one_pass = CloudFitSettings()  # (the default: the hull of what is seen, no mirrored back)
+    kept = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA, settings=one_pass).fit.best
     capped = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA,
                        settings=CloudFitSettings(seen_width_margin=-1.0)).fit.best  # fmt: skip
     assert kept.sizes["diameter"] == pytest.approx(0.06, abs=0.003)
@@ -282,11 +283,26 @@ def test_the_hull_caps_a_cylinder_s_circle_only_beyond_its_seen_width():
     oval = [(0.0, 0.0), (0.029, 0.0), (0.029, 0.14), (0.0, 0.14)]
     pts, normals = _upright_revolved(rng, oval, squash=0.0485 / 0.029)
     seen = _noisy_along_rays(_seen(pts, normals), rng, sigma=0.001)
-    flat = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA).fit.best
+    flat = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA, settings=one_pass).fit.best
     assert flat.sizes["diameter"] < 0.085  # the hull's section, not the wide face's circle (over 10 cm)
     with_rule_off = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA,
                               settings=CloudFitSettings(hull_caps_circle=False)).fit.best  # fmt: skip
     assert with_rule_off.sizes["diameter"] > 0.1
+
+
+def test_an_upright_object_s_back_is_its_front_mirrored_through_the_silhouette():
+    """Hand-set answers. Seen from the camera at -x: a circle's front arc mirrors through the
+    plane x = 0 (its silhouette, at y = -+r), the nearest point (-r, 0) to (r, 0), and the
+    points behind the plane stay as they are (not mirrored). (An option of the fit, not
+    adopted: CloudFitSettings.mirror_upright.)"""
+    from vmgrasp.perception.cloud_fit import mirror_image
+
+    theta = np.linspace(np.pi / 2, 3 * np.pi / 2, 181)  # the arc facing -x
+    arc = np.column_stack([0.03 * np.cos(theta), 0.03 * np.sin(theta), np.full_like(theta, 0.05)])
+    back = mirror_image(arc, UP, np.array([-0.5, 0.0, 0.5]), tail=0.0)  # the plane through the extremes
+    np.testing.assert_allclose(np.sort(back[:, 0])[-1], 0.03, atol=1e-9)
+    assert np.all(back[:, 0] >= -1e-9) and 179 <= len(back) <= 180  # the front; the extremes lie on the plane
+    np.testing.assert_allclose(np.hypot(back[:, 0], back[:, 1]), 0.03, atol=1e-9)  # the same circle
 
 
 def _lying_spheroid(rng, yaw_deg, semi=(0.052, 0.033, 0.033), centre=(0.01, 0.02, 0.033)):

@@ -55,6 +55,21 @@ scene gives for free: the object stands on the table plane. In two steps:
    the fit a depth camera's errors call for. A section the hull caps (step 2) keeps the
    hull's. Chosen on the pipeline's tuning objects (benchmarks/tune_pipeline.py).
 
+5. **The back, by symmetry (an option, ``mirror_upright``; not adopted).** Given the
+   camera's position, an object whose fit stands upright (a cylinder's axis, a box's faces
+   within ``upright_angle`` of vertical) is fitted again (steps 1 to 4) with the completed
+   cloud joined by its mirror image through the silhouette's plane: the vertical plane
+   across the line of sight at the median depth of the points farthest across the view (the
+   silhouette of a section symmetric about it lies there), each point in front of it
+   reflected behind (:func:`mirror_image`). The shadows complete what lies under a seen
+   surface; the back is never seen, and a flattened bottle seen from its narrow end
+   otherwise looks as round as it is wide. The refit is kept when it still stands upright.
+   Lying objects are left alone: their tops are seen whole, and a long one lying across the
+   view at a slant would mirror into an X. Measured on the pipeline's tuning objects
+   (benchmarks/tune_pipeline.py) and not adopted: a trial gained there, none on the shipped
+   set, and the plane's depth is fragile (the silhouette's own extremes are grazing and
+   lost; its seen points lie in front of it).
+
 The sizes of a partial view are biased (a sphere seen from one side, a box's hidden
 depth); the planner's tolerance absorbs that, and the pipeline's report measures the fit
 errors against the ground truth (which the fit never sees).
@@ -118,6 +133,10 @@ class CloudFitSettings:
             One view of a roundish object that is not a ball (a pear) fits a free sphere far
             too large; a ball on a table touches it. Then the rules of step 3 read the
             visible points' own free sphere's residual. (Not adopted: step 3.)
+        mirror_upright: given the camera's position, an object whose first fit stands
+            upright (a cylinder's axis, a box's faces within ``upright_angle`` of vertical)
+            is fitted again with its unseen back completed by its front's mirror image
+            (step 5; measured in benchmarks/tune_pipeline.py, not adopted).
         sphere_margin: [m] a graspable sphere whose visible points lie on a sphere within
             this of the first candidate's residual also goes first (negative: never): the
             visible surface, not the completed hull, decides between a round object's
@@ -141,6 +160,7 @@ class CloudFitSettings:
     sphere_on_table: bool = False
     sphere_margin: float = -1.0
     seen_width_margin: float = 0.005
+    mirror_upright: bool = False
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
@@ -203,13 +223,60 @@ def fit_cloud(
         SegmentationError: too few points to fit.
         TemplateError: the completed cloud is degenerate (flat or collapsed).
     """
-    import trimesh
-
     s = settings or CloudFitSettings()
     pts = np.asarray(seg.object_points, dtype=float)
     if len(pts) < s.min_points:
         raise SegmentationError(f"the object has {len(pts)} points, too few to fit a template")
+    view = None if viewpoint is None else np.asarray(viewpoint, dtype=float)
     completed = completed_cloud(seg)
+    first = _fit_pass(seg, pts, completed, kind, s, view)
+    if not s.mirror_upright or view is None or not _upright(first.best, seg.normal, s.upright_angle):
+        return first
+    # an upright object: its unseen back completed by its mirror image (step 5)
+    mirrored = _fit_pass(seg, pts, np.vstack([completed, mirror_image(completed, seg.normal, view)]), kind, s, view)
+    return mirrored if _upright(mirrored.best, seg.normal, s.upright_angle) else first
+
+
+def mirror_image(points: np.ndarray, normal: np.ndarray, view: np.ndarray, tail: float = 2.0) -> np.ndarray:
+    """[m] ``points`` in front of the silhouette's plane, mirrored through it (step 5 of the
+    module docstring): the vertical plane (containing the table's ``normal``) across the
+    horizontal line of sight from the camera at ``view`` [m], at the median depth of the points
+    in the ``tail`` [%] at either end across the view, where the silhouette lies."""
+    normal = np.asarray(normal, dtype=float)
+    look = view - points.mean(axis=0)
+    look = look - (look @ normal) * normal
+    if np.linalg.norm(look) < 1e-9:  # looking straight down: every side is seen
+        return np.empty((0, 3))
+    look /= np.linalg.norm(look)
+    across = points @ np.cross(normal, look)
+    depth = points @ look  # larger: nearer the camera
+    lo, hi = np.percentile(across, [tail, 100.0 - tail])
+    plane = float(np.median(depth[(across <= lo) | (across >= hi)]))
+    front = depth > plane
+    return points[front] - 2.0 * (depth[front] - plane)[:, None] * look[None, :]
+
+
+def _upright(c: TemplateCandidate, normal: np.ndarray, angle: float) -> bool:
+    """Whether a candidate stands upright on the table: a cylinder whose axis, or a box whose
+    faces (thickness axis), lies within ``angle`` [deg] of the normal, resp. of the table."""
+    rot = np.asarray(c.pose.rotation)
+    up = abs(float(rot[:, 2] @ normal))
+    if c.kind == "cylinder":
+        return up >= np.cos(np.radians(angle))
+    return c.kind == "box" and up <= np.sin(np.radians(angle))
+
+
+def _fit_pass(
+    seg: Segmentation,
+    pts: np.ndarray,
+    completed: np.ndarray,
+    kind: str | None,
+    s: CloudFitSettings,
+    view: np.ndarray | None,
+) -> CloudFit:
+    """Steps 1 to 4 on the completed cloud ``completed`` [m] (the visible points ``pts`` [m])."""
+    import trimesh
+
     hull = trimesh.convex.convex_hull(completed)
     if s.fit_surface == "hull":
         surface = hull
@@ -219,7 +286,6 @@ def fit_cloud(
         except ValueError as exc:  # every point on or below the table plane
             raise TemplateError(f"the cloud has no height field to fit: {exc}") from None
     fit = fit_template(surface, kind=kind)
-    view = None if viewpoint is None else np.asarray(viewpoint, dtype=float)
     refined = [_refined(c, pts, completed, seg, s, view if c.kind in s.along_rays else None) for c in fit.candidates]
     if kind is None and (s.sphere_rms > 0 or s.sphere_margin >= 0):
         surface_rms = None  # how round the visible surface is: the free sphere's residual
