@@ -246,19 +246,12 @@ def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
 def _upright_revolved(rng, profile, squash=1.0, n=40000):
     """Points on a surface of revolution about the vertical (``profile``: (radius, z) corners [m],
     bottom to top), its y squashed by ``squash`` (an oval section), with their normals."""
-    r_z = np.asarray(profile, dtype=float)
-    seg = np.diff(r_z, axis=0)
-    lengths = np.linalg.norm(seg, axis=1)
-    k = rng.choice(len(seg), n, p=lengths / lengths.sum())
-    t = rng.uniform(0, 1, n)
-    radius, z = (r_z[k] + t[:, None] * seg[k]).T
-    theta = rng.uniform(0, 2 * np.pi, n)
-    pts = np.column_stack([radius * np.cos(theta), squash * radius * np.sin(theta), z])
-    # the normal of the profile's segment, (dz, -dr) in (r, z), turned about the axis; y squashed back
-    nr, nz = seg[k, 1], -seg[k, 0]
-    normals = np.column_stack([nr * np.cos(theta), nr * np.sin(theta) / squash, nz])
-    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    return pts, normals
+    import trimesh
+
+    mesh = trimesh.creation.revolve(np.asarray(profile, dtype=float), sections=96)
+    mesh.apply_scale([1.0, squash, 1.0])
+    pts, faces = trimesh.sample.sample_surface(mesh, n, seed=int(rng.integers(2**31)))
+    return np.asarray(pts), mesh.face_normals[faces]
 
 
 def test_the_hull_caps_a_cylinder_s_circle_only_beyond_its_seen_width():
