@@ -42,9 +42,13 @@ OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
 COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
 
+STOP29_FIT = {"fit_surface": "hull", "lying_axis_refits": 0, "visible_score": False, "field_all_kinds": False}
+"""The cloud fit's stop-30 choices, off: the candidates compared before them keep their meaning."""
+
+
 def _with_fit(base: PipelineSettings, **changes) -> PipelineSettings:
-    """``base`` with these changes of its cloud fit's settings."""
-    return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **changes))
+    """``base`` with these changes of its cloud fit's settings (the stop-30 choices off unless changed)."""
+    return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **{**STOP29_FIT, **changes}))
 
 
 def _fit(**changes) -> PipelineSettings:
@@ -54,7 +58,7 @@ def _fit(**changes) -> PipelineSettings:
 
 
 def _today(**changes) -> PipelineSettings:
-    """Today's pipeline settings with these changes of the cloud fit's."""
+    """Stop 29's pipeline settings (the stop-30 fit choices off) with these changes of the cloud fit's."""
     return _with_fit(PipelineSettings(), **changes)
 
 
@@ -111,8 +115,8 @@ CANDIDATES = {
     # then (stop 25): a seen sphere of 8 cm or more tilted 30 deg first, as the everyday objects' rule does
     # (PlacementRules.large_sphere, chosen on generated balls); the adopted keeps every seen sphere straight
     # from above first (PipelineSettings.seen_large_sphere = 1.0)
-    "seen large spheres tilted first (the objects' rule)": PipelineSettings(
-        seen_large_sphere=PlacementRules().large_sphere),
+    "seen large spheres tilted first (the objects' rule)": _with_fit(PipelineSettings(
+        seen_large_sphere=PlacementRules().large_sphere)),
     # then (stop 29): after every edge with the perceived centre of mass 3 cm behind it, the same with it 1 cm
     # behind (the everyday objects' and the ground truth's margin): a short lying handle (the 11.6 cm marker, a
     # generated 2 x 11 cm rod) has no grasp on its held part 3 cm behind, and none on the table
@@ -121,13 +125,37 @@ CANDIDATES = {
     # seen width across the view (a tapering bottle whose top is not seen whole has a hull thinner than its body:
     # a 6 cm bottle's circle fitted 6.0 cm, capped to the hull's 4.6-5.0 cm)
     "circle capped only beyond the seen width, 0 mm": _today(seen_width_margin=0.0),
-    "circle capped only beyond the seen width, 5 mm (adopted)": PipelineSettings(),
+    "circle capped only beyond the seen width, 5 mm (adopted at stop 29)": _today(),
     "circle capped only beyond the seen width, 10 mm": _today(seen_width_margin=0.01),
     # then (stop 29): an upright object's unseen back completed by the mirror image of its front through the
     # silhouette's plane (a flattened bottle seen from its narrow end is as deep as it is long, not as round);
     # not adopted (docs/pipeline.md): the plane's depth is not robust, the farthest 10 % of the silhouette's points
     # instead of their median took the mustard bottle from 4 of 5 to 2
     "upright objects mirrored": _today(mirror_upright=True),
+    # then (stop 30): a lying tool's handle beside its head (a hammer, a knife, a spoon): the completed hull merges
+    # them into one slab and ranks a flat box first; in the height field the handle's cylinder has a round section
+    # but lies along the bounding box's axis, off the handle by up to 20 deg at some yaws, and both fits count
+    # surfaces no camera sees (the cylinder's underside, the shadows' walls). Candidates: a lying cylinder's axis
+    # refitted to its held band's seen points (3 passes), and each candidate scored on what the camera could see
+    # of it (vmgrasp.perception.visible_score)
+    "lying axis refitted": _today(lying_axis_refits=3),
+    "lying axis refitted, scored on the seen surface": _today(lying_axis_refits=3, visible_score=True),
+    "scored on the seen surface": _today(visible_score=True),
+    "height-field fit 3 mm, lying axis refitted": _today(fit_surface="height_field", field_cell=0.003,
+                                                         lying_axis_refits=3),
+    "height-field fit 3 mm, scored on the seen surface": _today(fit_surface="height_field", field_cell=0.003,
+                                                                visible_score=True),
+    "height-field fit 3 mm, lying axis refitted, scored on the seen surface": _today(
+        fit_surface="height_field", field_cell=0.003, lying_axis_refits=3, visible_score=True),
+    "hull and height field 3 mm, lying axis refitted, scored on the seen surface": _today(
+        fit_surface="both", field_cell=0.003, lying_axis_refits=3, visible_score=True),
+    "hull and height field 4 mm, lying axis refitted, scored on the seen surface (adopted)": PipelineSettings(),
+    "hull and height field 4 mm, every kind from either, lying axis refitted, scored on the seen surface": _today(
+        fit_surface="both", field_cell=0.004, lying_axis_refits=3, visible_score=True, field_all_kinds=True),
+    "hull and height field 3 mm, scored on the seen surface": _today(
+        fit_surface="both", field_cell=0.003, visible_score=True),
+    "height-field fit 4 mm, lying axis refitted, scored on the seen surface": _today(
+        fit_surface="height_field", field_cell=0.004, lying_axis_refits=3, visible_score=True),
 }
 
 
@@ -153,6 +181,9 @@ SHAPES = {
     "rod_2x11cm_lying": ("rod", (0.02, 0.11), "tool"),
     "rod_2.5x13cm_lying": ("rod", (0.025, 0.13), "tool"),
     "bottle_6x14cm_tapered": ("tapered", (0.06, 0.14), "bottle"),
+    # a lying handle with a head across its end, both resting on the table (a hammer, a T-handle)
+    "hammer_3x20cm_lying": ("hammer", (0.03, 0.20, 0.10), "tool"),
+    "tee_2.5x16cm_lying": ("hammer", (0.025, 0.16, 0.08), "tool"),
 }
 """Synthetic shapes, generated (never reported): round objects that are not balls, and the
 kinds a sphere rule must not take (`--set shapes`)."""
@@ -171,6 +202,19 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
             r, h = sizes[0] / 2, sizes[1]
             profile = [(0.0, 0.0), (r, 0.0), (r, 0.65 * h), (0.0125, 0.92 * h), (0.0125, h), (0.0, h)]
             mesh = trimesh.creation.revolve(np.array(profile), sections=48)
+        elif shape == "hammer":  # two convex pieces: a handle along x, a head across its +x end, both as thick
+            d, length, head = sizes
+            mesh = trimesh.creation.cylinder(radius=d / 2, height=length, sections=48)
+            mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
+            block = trimesh.creation.box(extents=(d, head, d))
+            block.apply_translation([length / 2 + d / 2 - 0.002, 0.0, 0.0])  # overlapping the handle's end by 2 mm
+            pieces = []
+            for k, part in enumerate((mesh, block)):
+                part.apply_translation([-(d - 0.002) / 2, 0.0, d / 2])  # centred in x, resting on z = 0
+                pieces.append(folder / f"{name}_{k}.obj")
+                part.export(pieces[-1])
+            out.append(EverydayObject(name=name, pieces=tuple(pieces), category=category, source="generated"))
+            continue
         else:
             mesh = trimesh.creation.cylinder(radius=sizes[0] / 2, height=sizes[1], sections=48)
             if shape == "rod":

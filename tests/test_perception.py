@@ -1,5 +1,6 @@
 """The simulated depth camera, its noise, segmentation and the partial-cloud fit."""
 
+import dataclasses
 import json
 import math
 import subprocess
@@ -142,6 +143,8 @@ def _seg(points):
 
 
 CAMERA = (-0.5, 0.0, 0.5)
+HULL = CloudFitSettings(fit_surface="hull", visible_score=False, lying_axis_refits=0)
+"""The cloud fit of stop 29: the hull only, ranked by the mesh fit's scores."""
 
 
 def _seen(points, normals, camera=CAMERA):
@@ -319,10 +322,11 @@ def test_a_sphere_resting_on_the_table_and_the_visible_surface_s_choice_of_kind(
     cylinder (5.2 mm RMS against 4.6 free), so with ``sphere_margin`` 0 the sphere goes first;
     with the axis along the line of sight the cylinder fits better (3.7 against 4.2 mm) and
     stays first; a ball stays a ball, its size within 1 mm. (The cylinder's circle capped by
-    the hull wherever wider, as when these options were compared: ``seen_width_margin`` -1.)"""
+    the hull wherever wider, as when these options were compared: ``seen_width_margin`` -1,
+    and ranked by the hull's scores: stop 29's fit, ``HULL``.)"""
     rng = np.random.default_rng(7)
-    resting = CloudFitSettings(sphere_on_table=True, sphere_margin=0.0, seen_width_margin=-1.0)
-    free = CloudFitSettings(sphere_on_table=False, sphere_margin=-1.0, seen_width_margin=-1.0)
+    resting = dataclasses.replace(HULL, sphere_on_table=True, sphere_margin=0.0, seen_width_margin=-1.0)
+    free = dataclasses.replace(HULL, sphere_on_table=False, sphere_margin=-1.0, seen_width_margin=-1.0)
     across = _seg(_lying_spheroid(rng, 90.0))  # (the camera looks along +x)
     assert fit_cloud(across, settings=free, viewpoint=CAMERA).fit.best.kind == "cylinder"
     chosen = fit_cloud(across, settings=resting, viewpoint=CAMERA).fit.best
@@ -403,15 +407,17 @@ def test_a_lying_spoon_s_height_field_keeps_its_handle():
     for camera in (CAMERA, (0.0, -0.5, 0.5), (0.4, 0.3, 0.5)):
         pts = np.vstack([_seen(rod, n_rod, camera), _seen(bowl, n_bowl, camera)])
         seg = _seg(pts + rng.normal(0.0, 0.001, pts.shape))
-        hull = fit_cloud(seg, viewpoint=camera).fit.best
-        field = fit_cloud(seg, settings=CloudFitSettings(fit_surface="height_field"), viewpoint=camera).fit.best
+        hull = fit_cloud(seg, settings=HULL, viewpoint=camera).fit.best
+        field = fit_cloud(seg, settings=dataclasses.replace(HULL, fit_surface="height_field"), viewpoint=camera)
+        field = field.fit.best
         assert hull.kind == "box"
         assert field.kind == "cylinder"
+        assert fit_cloud(seg, viewpoint=camera).fit.best.kind == "cylinder"  # both surfaces, scored on the seen one
         assert abs(field.pose.rotation[:, 2] @ [1.0, 0.0, 0.0]) > 0.99
         assert field.pose.position[0] == pytest.approx(0.05, abs=0.01)
         assert field.sizes["height"] == pytest.approx(0.10, abs=0.015)
         assert 0.015 <= field.sizes["diameter"] <= 0.022
-    with pytest.raises(TemplateError, match="fit_surface must be one of hull, height_field, got 'mesh'"):
+    with pytest.raises(TemplateError, match="fit_surface must be one of hull, height_field, both, got 'mesh'"):
         CloudFitSettings(fit_surface="mesh")
     flat = np.column_stack([rng.uniform(0, 0.1, 500), rng.uniform(0, 0.1, 500), np.full(500, -0.001)])
     below = _seg(np.vstack([flat, flat + [0.0, 0.0, 0.0005]]))  # every point under the table plane

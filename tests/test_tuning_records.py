@@ -215,6 +215,10 @@ def test_the_pipeline_search_s_synthetic_shapes_have_their_declared_sizes(tmp_pa
             expected = sizes
         elif shape in ("cylinder", "tapered"):
             expected = (sizes[0], sizes[0], sizes[1])
+        elif shape == "hammer":  # a handle along x and a head across its end, overlapping by 2 mm: two pieces
+            d, length, head = sizes
+            expected = (length + d - 0.002, head, d)
+            assert len(obj.pieces) == 2
         else:  # a rod lies along x
             expected = (sizes[1], sizes[0], sizes[0])
         assert mesh.extents == pytest.approx(expected, abs=0.001), obj.name

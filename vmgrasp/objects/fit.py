@@ -171,6 +171,7 @@ class TemplateCandidate:
         coverage: [0, 1] fraction of the primitive's surface within tolerance of the mesh.
         graspable: the sizes are within the template class's ``limits``.
         reason: one line: why this score; if not graspable, which size is out of which range.
+        shape: [0, 1] the shape rule's part of the score (the score is ``shape`` times the fit).
     """
 
     kind: str
@@ -181,6 +182,7 @@ class TemplateCandidate:
     graspable: bool
     reason: str
     coverage: float = 1.0
+    shape: float = 1.0
 
     def template(self) -> Template:
         """The vmgrasp template of this candidate.
@@ -492,6 +494,7 @@ def make_candidate(
     residual: float,
     coverage: float,
     why: str,
+    shape: float = 1.0,
 ) -> TemplateCandidate:
     """A candidate with its graspability checked against the template class's limits.
 
@@ -504,6 +507,7 @@ def make_candidate(
         residual: [m] mean distance of all samples to the primitive.
         coverage: [0, 1].
         why: the start of the reason line.
+        shape: [0, 1] the shape rule's part of the score.
     """
     limits = TEMPLATE_KINDS[kind].limits
     outside = [
@@ -523,6 +527,7 @@ def make_candidate(
         graspable=not outside,
         reason=reason,
         coverage=float(coverage),
+        shape=float(min(1.0, max(0.0, shape))),
     )
 
 
@@ -555,7 +560,8 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
     if not np.any(valid):  # no measurable section: a token candidate that scores nothing
         sizes = {"diameter": float(np.median(ctx.extents[others])), "height": length}
         res = _cylinder_distance(z, np.hypot(x, y), sizes["diameter"] / 2, length / 2)
-        return make_candidate("cylinder", sizes, ctx.centre, rot, 0.0, float(res.mean()), 0.0, "no measurable section")
+        why = "no measurable section"
+        return make_candidate("cylinder", sizes, ctx.centre, rot, 0.0, float(res.mean()), 0.0, why, 0.0)
     # the held part is one the hand can hold: when the longest run is thinner than the wrap
     # closes on (a knife's blade), the longest run of slices at least that thick (its handle)
     values = np.stack([diam, prof["aspect"]])
@@ -581,7 +587,8 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
     coverage = _coverage(_cylinder_wall(position, rot, d / 2, h), ctx)
     elong, flat = _soft(h / d, ELONGATION_RATIO), _soft(aspect, FLATNESS_RATIO)
     share = h / length  # the share of the object's length the held part spans
-    score = elong * (1 - flat) * share * _fit_factor(residual_part, coverage, ctx.scale)
+    shape = elong * (1 - flat) * share
+    score = shape * _fit_factor(residual_part, coverage, ctx.scale)
     which = ("longest", "middle", "shortest")[j]
     why = (
         f"cylinder along the {which} extent: held part height/diameter {h / d:.2f} "
@@ -589,7 +596,8 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
         f"cross-section aspect {aspect:.2f} ({'round' if flat < 0.5 else 'flat'}, threshold {FLATNESS_RATIO:g}), "
         f"spans {share:.0%} of the length"
     )
-    return make_candidate("cylinder", {"diameter": d, "height": h}, position, rot, score, residual, coverage, why)
+    sizes = {"diameter": d, "height": h}
+    return make_candidate("cylinder", sizes, position, rot, score, residual, coverage, why, shape)
 
 
 def _slice_profile(z: np.ndarray, x: np.ndarray, y: np.ndarray, length: float) -> dict[str, Any]:
@@ -823,7 +831,7 @@ def _fit_sphere(ctx: _Context) -> TemplateCandidate:
         f"sphere: extents ratio largest/smallest {ratio:.2f} "
         f"({'roughly isotropic' if iso >= 0.5 else 'not isotropic'}, threshold {ISOTROPY_RATIO:g})"
     )
-    return make_candidate("sphere", {"diameter": 2 * radius}, c, ctx.axes, score, residual, coverage, why)
+    return make_candidate("sphere", {"diameter": 2 * radius}, c, ctx.axes, score, residual, coverage, why, iso)
 
 
 # ---------------------------------------------------------------------------------------
@@ -850,7 +858,8 @@ def _fit_box(ctx: _Context) -> TemplateCandidate:
         f"box: extents ratio middle/smallest {ratio:.2f} "
         f"({'two dominant dimensions, thin third' if flat >= 0.5 else 'not flat'}, threshold {FLATNESS_RATIO:g})"
     )
-    return make_candidate("box", {"thickness": c, "width": b, "length": a}, centre, rot, score, residual, coverage, why)
+    sizes = {"thickness": c, "width": b, "length": a}
+    return make_candidate("box", sizes, centre, rot, score, residual, coverage, why, flat)
 
 
 def _box_surface(half: np.ndarray, count: int = 800) -> np.ndarray:

@@ -15,7 +15,10 @@ scene gives for free: the object stands on the table plane. In two steps:
    ``loss_scale``: outliers and flying pixels weigh little), starting from step 1:
 
    * cylinder: an axis within ``upright_angle`` of the table's normal is snapped to it
-     (objects stand upright), any other is laid parallel to the table; the circle of the
+     (objects stand upright), any other is laid parallel to the table and, for a held part
+     at least ``lying_axis_elongation`` diameters long, turned ``lying_axis_refits`` times to
+     the major principal direction of the visible points within its height (the bounding
+     box of a T-shaped tool, a hammer, lies up to 20 deg off its handle); the circle of the
      section is fitted to the wall of the held band (less ``end_margin`` at each end)
      projected along the axis: the farthest point in each of ``angular_bins`` directions
      about the current centre, ``iterations`` times, the radius then the median over a
@@ -32,7 +35,22 @@ scene gives for free: the object stands on the table plane. In two steps:
 
    A candidate's ``residual`` becomes the RMS distance [m] of the visible points to the
    refitted surface, its graspability is checked again, and the ranking (step 1's scores)
-   is kept, but for one case (step 3):
+   is kept, but for two cases (steps 2b and 3):
+2b. **Scored on what the camera saw** (``visible_score``, given the camera's position). Step
+   1's scores count what no camera sees: a primitive's back and underside, and the walls
+   that the shadows put under a seen surface. A lying hammer's handle and head merge into
+   one slab in the hull, which ranks a flat box first; the height field keeps the handle
+   apart, but its cylinder covers little of that field (its lower half is in the air
+   beside the columns' walls) and the box still wins. So each refitted candidate is scored
+   again: the shape rule's term of step 1 times the mesh fit's fit factor measured on the
+   camera-facing part of the primitive and the visible points
+   (vmgrasp.perception.visible_score), and the candidates are ranked by that score. With
+   ``fit_surface = "both"`` the height field's cylinder, where it lies, is refitted too and
+   the better seen of the two cylinders is kept: the height field is there for a lying
+   handle beside a head or a bowl; an upright object keeps the hull's candidates, whose
+   section caps a flattened bottle's circle. Chosen on the pipeline's tuning objects and on
+   generated shapes (benchmarks/tune_pipeline.py: a generated hammer and T-handle 10 of 10
+   against 0).
 3. **A ball is a ball.** A graspable sphere that fits the visible points within
    ``sphere_rms`` (about the depth noise) goes first. The shadows give a ball's completed
    hull vertical walls below its equator, so the hull alone can rank a cylinder above it
@@ -84,11 +102,12 @@ import numpy as np
 
 from vmgrasp.errors import TemplateError
 from vmgrasp.objects import TemplateCandidate, TemplateFit, fit_template
-from vmgrasp.objects.fit import make_candidate
+from vmgrasp.objects.fit import TIE_ORDER, make_candidate
 from vmgrasp.perception.height_field import height_field
 from vmgrasp.perception.segmentation import Segmentation, SegmentationError
+from vmgrasp.perception.visible_score import tolerance_for, visible_coverage, visible_score
 
-FIT_SURFACES = ("hull", "height_field")
+FIT_SURFACES = ("hull", "height_field", "both")
 """What a partial cloud's templates are first fitted to (CloudFitSettings.fit_surface)."""
 
 
@@ -125,8 +144,12 @@ class CloudFitSettings:
         ray_shell: [m] the along-ray refit uses the points within this of the surface along
             their rays (about twice the depth noise; chosen in benchmarks/tune_pipeline.py).
         fit_surface: what the templates are first fitted to (step 1): "hull", the convex
-            hull of the points and their shadows, or "height_field", the columns of
-            vmgrasp.perception.height_field (which keep a lying handle apart from its head).
+            hull of the points and their shadows, "height_field", the columns of
+            vmgrasp.perception.height_field (which keep a lying handle apart from its head),
+            or "both": the hull's candidates, and the height field's cylinder where it lies,
+            the better seen of the two cylinders kept (needs ``visible_score``; step 2b).
+        field_all_kinds: with ``fit_surface = "both"``, every kind's candidate (upright or
+            lying) from either surface, the better seen kept (measured, not adopted: step 2b).
         field_cell: [m] the height field's column side.
         sphere_on_table: a sphere is fitted resting on the table plane (its centre its radius
             above the plane: two coordinates and the radius), not free (three and the radius).
@@ -141,6 +164,17 @@ class CloudFitSettings:
             this of the first candidate's residual also goes first (negative: never): the
             visible surface, not the completed hull, decides between a round object's
             sphere and cylinder. (Not adopted: step 3.)
+        visible_score: given the camera's position, each candidate is scored and ranked on
+            what the camera could see of it (step 2b, vmgrasp.perception.visible_score).
+        visible_tolerance: [m] the least distance within which a visible point covers a
+            primitive's surface sample (the mesh fit's share of the object's size, at least this).
+        visible_grazing: [deg] a primitive's sample whose normal lies further than this from
+            its line of sight counts as unseen (the noise model drops grazing pixels).
+        visible_floor: [m] a primitive's samples this near the table or lower count as unseen.
+        lying_axis_refits: passes refitting a lying cylinder's axis to its held band's seen
+            points (step 2; 0: the bounding box's axis stays).
+        lying_axis_elongation: only a lying cylinder whose height is at least this many
+            diameters has its axis refitted (a shorter band's principal direction is not its axis).
     """
 
     upright_angle: float = 30.0
@@ -155,12 +189,19 @@ class CloudFitSettings:
     sphere_rms: float = 0.002
     along_rays: tuple[str, ...] = ("cylinder", "sphere")
     ray_shell: float = 0.003
-    fit_surface: str = "hull"
+    fit_surface: str = "both"
     field_cell: float = 0.004
     sphere_on_table: bool = False
     sphere_margin: float = -1.0
     seen_width_margin: float = 0.005
     mirror_upright: bool = False
+    visible_score: bool = True
+    lying_axis_refits: int = 3
+    field_all_kinds: bool = False
+    lying_axis_elongation: float = 1.5
+    visible_tolerance: float = 0.004
+    visible_grazing: float = 75.0
+    visible_floor: float = 0.005
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
@@ -169,6 +210,8 @@ class CloudFitSettings:
         if self.fit_surface not in FIT_SURFACES:
             surfaces = ", ".join(FIT_SURFACES)
             raise TemplateError(f"cloud fit fit_surface must be one of {surfaces}, got {self.fit_surface!r}")
+        if self.fit_surface == "both" and not self.visible_score:
+            raise TemplateError("cloud fit fit_surface 'both' needs visible_score: the seen surface picks between them")
         if not self.field_cell > 0:
             raise TemplateError(f"cloud fit field_cell must be positive, got {self.field_cell!r} m")
         if not np.isfinite(self.sphere_margin):
@@ -278,15 +321,32 @@ def _fit_pass(
     import trimesh
 
     hull = trimesh.convex.convex_hull(completed)
-    if s.fit_surface == "hull":
-        surface = hull
-    else:
+    surfaces = []
+    if s.fit_surface in ("hull", "both"):
+        surfaces.append(hull)
+    if s.fit_surface in ("height_field", "both"):
         try:
-            surface = height_field(seg, s.field_cell).mesh()
+            surfaces.append(height_field(seg, s.field_cell).mesh())
         except ValueError as exc:  # every point on or below the table plane
-            raise TemplateError(f"the cloud has no height field to fit: {exc}") from None
-    fit = fit_template(surface, kind=kind)
-    refined = [_refined(c, pts, completed, seg, s, view if c.kind in s.along_rays else None) for c in fit.candidates]
+            if not surfaces:
+                raise TemplateError(f"the cloud has no height field to fit: {exc}") from None
+    fits = [fit_template(surface, kind=kind) for surface in surfaces]
+    fit = fits[0]
+    camera = view if s.visible_score and view is not None else None
+    scale = float(np.prod(fit.extents) ** (1 / 3))
+    refined = []
+    cos_up = np.cos(np.radians(s.upright_angle))
+    for c in fit.candidates:
+        options = [c]
+        if s.fit_surface == "both" and len(fits) > 1 and (s.field_all_kinds or c.kind == "cylinder"):
+            other = fits[1].candidate(c.kind)  # a lying handle beside its head: the better seen of the two stays
+            if s.field_all_kinds or abs(other.pose.rotation[:, 2] @ seg.normal) < cos_up:
+                options.append(other)
+        options = [_refined(o, pts, completed, seg, s, view if o.kind in s.along_rays else None, camera, scale)
+                   for o in options]  # fmt: skip
+        refined.append(max(options, key=lambda o: o.score))
+    if camera is not None:  # ranked by what the camera could see of each (step 2b); a forced kind stays first
+        refined.sort(key=lambda c: (c.kind != kind if kind else False, -round(c.score, 9), TIE_ORDER.index(c.kind)))
     if kind is None and (s.sphere_rms > 0 or s.sphere_margin >= 0):
         surface_rms = None  # how round the visible surface is: the free sphere's residual
         sphere = next((c for c in fit.candidates if c.kind == "sphere"), None)
@@ -325,7 +385,12 @@ def _refined(
     seg: Segmentation,
     s: CloudFitSettings,
     view: np.ndarray | None,
+    camera: np.ndarray | None = None,
+    scale: float = 0.0,
 ) -> TemplateCandidate:
+    """Step 2 (and 4 given the along-ray ``view`` [m]) for one candidate; given the ``camera``'s
+    position [m], its score is what the camera could see of it (step 2b; ``scale`` [m]: the
+    completed cloud's size)."""
     rot = c.pose.rotation
     centre = np.asarray(c.pose.position, dtype=float)
     why = c.reason.split("; residual")[0] + "; refitted to the visible points"
@@ -344,6 +409,9 @@ def _refined(
         else:
             axis = axis - (axis @ up) * up
             axis /= np.linalg.norm(axis)
+            if c.sizes["height"] >= s.lying_axis_elongation * c.sizes["diameter"]:
+                for _ in range(s.lying_axis_refits):
+                    axis = _band_axis(pts, centre, axis, up, c.sizes["height"] / 2)
         half = c.sizes["height"] / 2
         along = (pts - centre) @ axis
         band = pts[(along >= -half + s.end_margin) & (along <= half - s.end_margin)]
@@ -393,7 +461,31 @@ def _refined(
         res = _box_distance((pts - centre) @ rot, half)
         sizes = {"width": 2 * half[0], "length": 2 * half[1], "thickness": 2 * half[2]}
     rms = float(np.sqrt(np.mean(res**2))) if len(res) else 0.0
-    return make_candidate(c.kind, sizes, centre, rot, c.score, rms, c.coverage, why)
+    out = make_candidate(c.kind, sizes, centre, rot, c.score, rms, c.coverage, why, c.shape)
+    if camera is None:
+        return out
+    coverage = visible_coverage(out, pts, seg, camera, tolerance_for(scale, s.visible_tolerance), s.visible_grazing,
+                                s.visible_floor)  # fmt: skip
+    mean = float(np.mean(np.abs(res))) if len(res) else 0.0
+    score = visible_score(out, coverage, mean, scale)
+    why += f"; seen: coverage {coverage:.0%}, mean distance {mean * 1000:.2g} mm, score {score:.2f}"
+    return make_candidate(c.kind, sizes, centre, rot, score, rms, coverage, why, c.shape)
+
+
+def _band_axis(pts: np.ndarray, centre: np.ndarray, axis: np.ndarray, up: np.ndarray, half: float) -> np.ndarray:
+    """A lying cylinder's axis, in the table plane, refitted to its held band: the major
+    principal direction of the visible points [m] within ``half`` [m] of ``centre`` [m] along
+    ``axis`` (unit), projected on the table plane (normal ``up``); ``axis`` when too few."""
+    rel = pts - centre
+    band = rel[np.abs(rel @ axis) <= half]
+    if len(band) < 3:
+        return axis
+    flat = band - np.outer(band @ up, up)
+    flat = flat - flat.mean(axis=0)
+    _, vecs = np.linalg.eigh(flat.T @ flat)
+    major = vecs[:, -1] - (vecs[:, -1] @ up) * up
+    major /= np.linalg.norm(major)
+    return major if major @ axis >= 0 else -major
 
 
 def _seen_width(flat: np.ndarray, to_view: np.ndarray, u: np.ndarray, v: np.ndarray) -> float:

@@ -5,9 +5,11 @@ A single view sees an object's top and its near side; what lies under the seen s
 is taken as solid down to the table. Unlike the convex hull of the points and their
 shadows, a height field keeps the object's concavities as seen from above: a lying
 spoon's handle stays a thin ridge beside its bowl, a hammer's handle beside its head,
-where the hull fills the wedge between them. The templates of a partial cloud can be fitted
-to its surface (``CloudFitSettings.fit_surface = "height_field"``, vmgrasp.perception.cloud_fit;
-compared on the pipeline's tuning objects in benchmarks/tune_pipeline.py). The perceived
+where the hull fills the wedge between them. The pipeline's cloud fit takes a lying
+cylinder fitted to this surface beside the hull's candidates and keeps the better seen
+(``CloudFitSettings.fit_surface = "both"``, vmgrasp.perception.cloud_fit); the templates can
+also be fitted to it alone (``"height_field"``; both compared on the pipeline's tuning
+objects in benchmarks/tune_pipeline.py). The perceived
 centre of mass (vmgrasp.perception.seen_mass) bins the same columns but places each at the
 mean of its points' feet (:func:`binned_feet`), as it was chosen.
 """
