@@ -147,7 +147,8 @@ class CloudFitSettings:
             hull of the points and their shadows, "height_field", the columns of
             vmgrasp.perception.height_field (which keep a lying handle apart from its head),
             or "both": the hull's candidates, and the height field's cylinder where it lies,
-            the better seen of the two cylinders kept (needs ``visible_score``; step 2b).
+            the better seen of the two cylinders kept (needs ``visible_score``; step 2b;
+            without the camera's position, the hull's alone).
         field_all_kinds: with ``fit_surface = "both"``, every kind's candidate (upright or
             lying) from either surface, the better seen kept (measured, not adopted: step 2b).
         field_cell: [m] the height field's column side.
@@ -321,10 +322,11 @@ def _fit_pass(
     import trimesh
 
     hull = trimesh.convex.convex_hull(completed)
+    camera = view if s.visible_score and view is not None else None
     surfaces = []
     if s.fit_surface in ("hull", "both"):
         surfaces.append(hull)
-    if s.fit_surface in ("height_field", "both"):
+    if s.fit_surface == "height_field" or (s.fit_surface == "both" and camera is not None):
         try:
             surfaces.append(height_field(seg, s.field_cell).mesh())
         except ValueError as exc:  # every point on or below the table plane
@@ -332,7 +334,6 @@ def _fit_pass(
                 raise TemplateError(f"the cloud has no height field to fit: {exc}") from None
     fits = [fit_template(surface, kind=kind) for surface in surfaces]
     fit = fits[0]
-    camera = view if s.visible_score and view is not None else None
     scale = float(np.prod(fit.extents) ** (1 / 3))
     refined = []
     cos_up = np.cos(np.radians(s.upright_angle))
