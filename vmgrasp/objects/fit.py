@@ -286,10 +286,7 @@ def fit_template(mesh: trimesh.Trimesh, *, kind: str | None = None) -> TemplateF
         scale=float(np.prod(extents) ** (1 / 3)),
         tolerance=max(COVERAGE_TOLERANCE * float(np.prod(extents) ** (1 / 3)), 2 * math.sqrt(total / COVERAGE_SAMPLES)),
     )
-    cands = [_fit_cylinder(ctx), _fit_sphere(ctx), _fit_box(ctx)]
-    ranked = sorted(cands, key=lambda c: (-round(c.score, 9), TIE_ORDER.index(c.kind)))
-    if kind is not None:
-        ranked.sort(key=lambda c: c.kind != kind)  # stable: the forced kind first, then by score
+    ranked = rank([_fit_cylinder(ctx), _fit_sphere(ctx), _fit_box(ctx)], kind)
     return TemplateFit(
         best=ranked[0],
         candidates=tuple(ranked),
@@ -301,6 +298,15 @@ def fit_template(mesh: trimesh.Trimesh, *, kind: str | None = None) -> TemplateF
 
 # ---------------------------------------------------------------------------------------
 # Checks, bounding box and sampling
+
+
+def rank(cands: list[TemplateCandidate], kind: str | None = None) -> list[TemplateCandidate]:
+    """The candidates best first: by score, scores equal to within 1e-9 in ``TIE_ORDER``; a
+    forced ``kind`` first, the rest by score."""
+    ranked = sorted(cands, key=lambda c: (-round(c.score, 9), TIE_ORDER.index(c.kind)))
+    if kind is not None:
+        ranked.sort(key=lambda c: c.kind != kind)  # stable: the forced kind first, then by score
+    return ranked
 
 
 def _checked_arrays(mesh: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -584,7 +590,7 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
     dist = _cylinder_distance(zl, rl, d / 2, h / 2)
     held = np.abs(zl) <= h / 2 + 1e-12
     residual, residual_part = float(dist.mean()), float(dist[held].mean()) if np.any(held) else float(dist.mean())
-    coverage = _coverage(_cylinder_wall(position, rot, d / 2, h), ctx)
+    coverage = _coverage(cylinder_wall(position, rot, d / 2, h), ctx)
     elong, flat = _soft(h / d, ELONGATION_RATIO), _soft(aspect, FLATNESS_RATIO)
     share = h / length  # the share of the object's length the held part spans
     shape = elong * (1 - flat) * share
@@ -766,9 +772,12 @@ def _cylinder_distance(z: np.ndarray, r: np.ndarray, radius: float, half: float)
     return np.where((dr < 0) & (dz < 0), np.minimum(-dr, -dz), outside)
 
 
-def _cylinder_wall(position: np.ndarray, rot: np.ndarray, radius: float, height: float) -> np.ndarray:
-    """Grid points [m] on a cylinder's side wall (48 around, 4 to 24 along), in the mesh frame."""
-    nz = int(np.clip(round(height / (2 * math.pi * radius / 48)), 4, 24))
+def cylinder_wall(
+    position: np.ndarray, rot: np.ndarray, radius: float, height: float, max_rows: int = 24
+) -> np.ndarray:
+    """Grid points [m] on a cylinder's side wall (48 around, 4 to ``max_rows`` along, about
+    square cells), in the mesh frame."""
+    nz = int(np.clip(round(height / (2 * math.pi * radius / 48)), 4, max_rows))
     th = np.linspace(0, 2 * math.pi, 48, endpoint=False)
     zz = (np.arange(nz) + 0.5) / nz * height - height / 2
     th, zz = np.meshgrid(th, zz)
@@ -780,7 +789,7 @@ def _cylinder_wall(position: np.ndarray, rot: np.ndarray, radius: float, height:
 # Sphere
 
 
-def _directions(n: int) -> np.ndarray:
+def fibonacci_directions(n: int) -> np.ndarray:
     """``n`` near-uniform unit directions (Fibonacci lattice)."""
     i = np.arange(n) + 0.5
     zz = 1 - 2 * i / n
@@ -791,7 +800,7 @@ def _directions(n: int) -> np.ndarray:
 
 def _fit_sphere(ctx: _Context) -> TemplateCandidate:
     """The sphere: least-squares centre through the outer silhouette, shell-median radius."""
-    dirs = _directions(SPHERE_DIRECTIONS)
+    dirs = fibonacci_directions(SPHERE_DIRECTIONS)
     p = ctx.samples
     c = ctx.centre.copy()
     for _ in range(CENTRE_ITERATIONS):
@@ -823,7 +832,7 @@ def _fit_sphere(ctx: _Context) -> TemplateCandidate:
     r0 = float(np.median(rmax[np.bincount(b, minlength=SPHERE_DIRECTIONS) > 0]))
     radius = float(_shell_median(r, np.zeros(len(r), dtype=np.int64), np.array([r0]), 1)[0])
     residual = float(np.abs(r - radius).mean())
-    coverage = _coverage(c + radius * _directions(400), ctx)
+    coverage = _coverage(c + radius * fibonacci_directions(400), ctx)
     ratio = float(ctx.extents[0] / ctx.extents[2])
     iso = 1 - _soft(ratio, ISOTROPY_RATIO)
     score = iso * _fit_factor(residual, coverage, ctx.scale)
@@ -850,7 +859,7 @@ def _fit_box(ctx: _Context) -> TemplateCandidate:
     inside = np.all(d < 0, axis=1)
     dist = np.where(inside, -d.max(axis=1), outside)
     residual = float(dist.mean())
-    coverage = _coverage(centre + _box_surface(half) @ rot.T, ctx)
+    coverage = _coverage(centre + box_surface(half) @ rot.T, ctx)
     ratio = float(ctx.extents[1] / ctx.extents[2])
     flat = _soft(ratio, FLATNESS_RATIO)
     score = flat * _fit_factor(residual, coverage, ctx.scale)
@@ -862,7 +871,7 @@ def _fit_box(ctx: _Context) -> TemplateCandidate:
     return make_candidate("box", sizes, centre, rot, score, residual, coverage, why, flat)
 
 
-def _box_surface(half: np.ndarray, count: int = 800) -> np.ndarray:
+def box_surface(half: np.ndarray, count: int = 800) -> np.ndarray:
     """Grid points on the surface of a box of half sizes ``half`` [m], about ``count`` of them."""
     size = 2 * half
     area = 2 * (size[0] * size[1] + size[1] * size[2] + size[0] * size[2])

@@ -102,7 +102,7 @@ import numpy as np
 
 from vmgrasp.errors import TemplateError
 from vmgrasp.objects import TemplateCandidate, TemplateFit, fit_template
-from vmgrasp.objects.fit import TIE_ORDER, make_candidate
+from vmgrasp.objects.fit import make_candidate, rank
 from vmgrasp.perception.height_field import height_field
 from vmgrasp.perception.segmentation import Segmentation, SegmentationError
 from vmgrasp.perception.visible_score import tolerance_for, visible_coverage, visible_score
@@ -347,7 +347,7 @@ def _fit_pass(
                    for o in options]  # fmt: skip
         refined.append(max(options, key=lambda o: o.score))
     if camera is not None:  # ranked by what the camera could see of each (step 2b); a forced kind stays first
-        refined.sort(key=lambda c: (c.kind != kind if kind else False, -round(c.score, 9), TIE_ORDER.index(c.kind)))
+        refined = rank(refined, kind)
     if kind is None and (s.sphere_rms > 0 or s.sphere_margin >= 0):
         surface_rms = None  # how round the visible surface is: the free sphere's residual
         sphere = next((c for c in fit.candidates if c.kind == "sphere"), None)

@@ -32,54 +32,42 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
-from vmgrasp.objects.fit import COVERAGE_TOLERANCE, RESIDUAL_SCALE, TemplateCandidate
+from vmgrasp.objects.fit import (
+    COVERAGE_TOLERANCE,
+    RESIDUAL_SCALE,
+    TemplateCandidate,
+    box_surface,
+    cylinder_wall,
+    fibonacci_directions,
+)
 from vmgrasp.perception.segmentation import Segmentation
 
-AROUND = 48
-"""Samples around a cylinder's side wall."""
+ROWS = 48
+"""Most rows of samples along a cylinder's side wall (the mesh fit's coverage takes 24)."""
 
 SPHERE_SAMPLES = 400
 """Samples on a sphere (a Fibonacci lattice)."""
 
-BOX_STEP_COUNT = 800
-"""About this many samples on a box's faces."""
-
 
 def primitive_samples(c: TemplateCandidate) -> tuple[np.ndarray, np.ndarray]:
     """Points [m] on a candidate's surface and their outward unit normals, in its frame's
-    parent (the world for a cloud fit): a cylinder's side wall, a sphere, a box's faces."""
+    parent (the world for a cloud fit): a cylinder's side wall, a sphere, a box's faces, on
+    the mesh fit's own grids (:func:`vmgrasp.objects.fit.cylinder_wall`, ``fibonacci_directions``,
+    ``box_surface``)."""
     rot = np.asarray(c.pose.rotation, dtype=float)
     centre = np.asarray(c.pose.position, dtype=float)
     if c.kind == "cylinder":
-        radius, height = c.sizes["diameter"] / 2, c.sizes["height"]
-        nz = int(np.clip(round(height / (2 * math.pi * radius / AROUND)), 4, 48))
-        th, zz = np.meshgrid(np.linspace(0, 2 * math.pi, AROUND, endpoint=False), (np.arange(nz) + 0.5) / nz - 0.5)
-        normal = np.stack([np.cos(th).ravel(), np.sin(th).ravel(), np.zeros(th.size)], axis=1)
-        local = radius * normal + np.outer(zz.ravel() * height, [0.0, 0.0, 1.0])
-    elif c.kind == "sphere":
-        i = np.arange(SPHERE_SAMPLES) + 0.5
-        z = 1 - 2 * i / SPHERE_SAMPLES
-        th = math.pi * (1 + math.sqrt(5)) * i
-        r = np.sqrt(1 - z * z)
-        normal = np.stack([r * np.cos(th), r * np.sin(th), z], axis=1)
-        local = c.sizes["diameter"] / 2 * normal
-    else:
-        size = np.array([c.sizes["width"], c.sizes["length"], c.sizes["thickness"]])
-        step = math.sqrt(2 * (size[0] * size[1] + size[1] * size[2] + size[0] * size[2]) / BOX_STEP_COUNT)
-        pts, nrm = [], []
-        for k in range(3):
-            i, j = (k + 1) % 3, (k + 2) % 3
-            gi, gj = np.meshgrid(*(((np.arange(n) + 0.5) / n - 0.5) * size[m]
-                                   for m, n in ((i, max(2, math.ceil(size[i] / step))),
-                                                (j, max(2, math.ceil(size[j] / step))))))  # fmt: skip
-            for sign in (-1.0, 1.0):
-                p = np.zeros((gi.size, 3))
-                p[:, i], p[:, j], p[:, k] = gi.ravel(), gj.ravel(), sign * size[k] / 2
-                n = np.zeros((gi.size, 3))
-                n[:, k] = sign
-                pts.append(p)
-                nrm.append(n)
-        local, normal = np.vstack(pts), np.vstack(nrm)
+        radius = c.sizes["diameter"] / 2
+        points = cylinder_wall(centre, rot, radius, c.sizes["height"], max_rows=ROWS)
+        rel = points - centre
+        axis = rot[:, 2]
+        return points, (rel - np.outer(rel @ axis, axis)) / radius
+    if c.kind == "sphere":
+        normal = fibonacci_directions(SPHERE_SAMPLES) @ rot.T
+        return centre + c.sizes["diameter"] / 2 * normal, normal
+    half = np.array([c.sizes["width"], c.sizes["length"], c.sizes["thickness"]]) / 2
+    local = box_surface(half)
+    normal = np.where(np.isclose(np.abs(local), half), np.sign(local), 0.0)  # each sample's own face
     return centre + local @ rot.T, normal @ rot.T
 
 
