@@ -46,9 +46,14 @@ STOP29_FIT = {"fit_surface": "hull", "lying_axis_refits": 0, "visible_score": Fa
 """The cloud fit's stop-30 choices, off: the candidates compared before them keep their meaning."""
 
 
+STOP30 = {"seen_pinch_surface": "hull"}
+"""The pipeline's stop-31 choice, off: the candidates compared before it keep their meaning."""
+
+
 def _with_fit(base: PipelineSettings, **changes) -> PipelineSettings:
-    """``base`` with these changes of its cloud fit's settings (the stop-30 choices off unless changed)."""
-    return dataclasses.replace(base, fit=dataclasses.replace(base.fit, **{**STOP29_FIT, **changes}))
+    """``base`` with these changes of its cloud fit's settings (the stop-30 and stop-31 choices off
+    unless changed)."""
+    return dataclasses.replace(base, **STOP30, fit=dataclasses.replace(base.fit, **{**STOP29_FIT, **changes}))
 
 
 def _fit(**changes) -> PipelineSettings:
@@ -149,13 +154,17 @@ CANDIDATES = {
         fit_surface="height_field", field_cell=0.003, lying_axis_refits=3, visible_score=True),
     "hull and height field 3 mm, lying axis refitted, scored on the seen surface": _today(
         fit_surface="both", field_cell=0.003, lying_axis_refits=3, visible_score=True),
-    "hull and height field 4 mm, lying axis refitted, scored on the seen surface (adopted)": PipelineSettings(),
+    "hull and height field 4 mm, lying axis refitted, scored on the seen surface (adopted at stop 30)":
+        dataclasses.replace(PipelineSettings(), **STOP30),
     "hull and height field 4 mm, every kind from either, lying axis refitted, scored on the seen surface": _today(
         fit_surface="both", field_cell=0.004, lying_axis_refits=3, visible_score=True, field_all_kinds=True),
     "hull and height field 3 mm, scored on the seen surface": _today(
         fit_surface="both", field_cell=0.003, visible_score=True),
     "height-field fit 4 mm, lying axis refitted, scored on the seen surface": _today(
         fit_surface="height_field", field_cell=0.004, lying_axis_refits=3, visible_score=True),
+    # then (stop 31): a flat box's pinch band sized from the camera's points and their shadows instead of the
+    # completed cloud's hull (whose top slopes from a flat tool's thick part over its thin one)
+    "pinch band sized from the seen points (adopted)": PipelineSettings(),
 }
 
 
@@ -184,6 +193,11 @@ SHAPES = {
     # a lying handle with a head across its end, both resting on the table (a hammer, a T-handle)
     "hammer_3x20cm_lying": ("hammer", (0.03, 0.20, 0.10), "tool"),
     "tee_2.5x16cm_lying": ("hammer", (0.025, 0.16, 0.08), "tool"),
+    # flat on the table: a plain box, and a paddle (a thick handle and a thin, wider blade: two pieces)
+    "box_2x7x12cm_flat": ("box", (0.12, 0.07, 0.02), "box"),
+    "paddle_1.5x7x15cm_flat": ("paddle", (0.015, 0.07, 0.15), "kitchen"),
+    # a 12 x 7 cm plate 8 mm thick with a 4 x 4 cm block 2.6 cm tall on its middle (two pieces)
+    "plate_with_block_12x7cm_flat": ("plate", (0.12, 0.07, 0.008, 0.04, 0.026), "box"),
 }
 """Synthetic shapes, generated (never reported): round objects that are not balls, and the
 kinds a sphere rule must not take (`--set shapes`)."""
@@ -215,6 +229,32 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
                 part.export(pieces[-1])
             out.append(EverydayObject(name=name, pieces=tuple(pieces), category=category, source="generated"))
             continue
+        elif shape == "paddle":  # a handle 3 cm wide along -x, a blade 0.5 cm thick along +x, centred in x
+            thick, width, length = sizes
+            handle = trimesh.creation.box(extents=(0.4 * length, 0.03, thick))
+            handle.apply_translation([-0.3 * length, 0.0, thick / 2])
+            blade = trimesh.creation.box(extents=(0.6 * length + 0.002, width, 0.005))
+            blade.apply_translation([0.2 * length - 0.001, 0.0, 0.0025])
+            pieces = []
+            for k, part in enumerate((handle, blade)):
+                pieces.append(folder / f"{name}_{k}.obj")
+                part.export(pieces[-1])
+            out.append(EverydayObject(name=name, pieces=tuple(pieces), category=category, source="generated"))
+            continue
+        elif shape == "plate":  # a plate along x and a block on its middle, both resting on the table
+            length, width, thick, block, tall = sizes
+            plate = trimesh.creation.box(extents=(length, width, thick))
+            plate.apply_translation([0.0, 0.0, thick / 2])
+            top = trimesh.creation.box(extents=(block, block, tall))
+            top.apply_translation([0.0, 0.0, tall / 2])
+            pieces = []
+            for k, part in enumerate((plate, top)):
+                pieces.append(folder / f"{name}_{k}.obj")
+                part.export(pieces[-1])
+            out.append(EverydayObject(name=name, pieces=tuple(pieces), category=category, source="generated"))
+            continue
+        elif shape == "box":
+            mesh = trimesh.creation.box(extents=sizes)
         else:
             mesh = trimesh.creation.cylinder(radius=sizes[0] / 2, height=sizes[1], sections=48)
             if shape == "rod":

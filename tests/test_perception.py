@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+from clouds import STOP29_FIT, seen_from, segmentation_of
 
 from vmgrasp.errors import SegmentationError, TemplateError
 from vmgrasp.execution import object_from_template
@@ -15,7 +16,7 @@ from vmgrasp.perception.camera import DepthCamera
 from vmgrasp.perception.cloud_fit import CloudFitSettings, fit_cloud
 from vmgrasp.perception.noise import DepthNoise
 from vmgrasp.perception.scene import Table, camera_scene
-from vmgrasp.perception.segmentation import Segmentation, SegmentationSettings, segment
+from vmgrasp.perception.segmentation import SegmentationSettings, segment
 from vmgrasp.poses import Pose
 from vmgrasp.templates import Sphere
 
@@ -138,20 +139,12 @@ def test_segmentation_of_an_empty_cloud_or_a_bare_table_is_an_error():
         segment(np.vstack([_plane(rng), outside]))
 
 
-def _seg(points):
-    return Segmentation(object_points=points, normal=UP, offset=0.0, table_points=1000, clusters=(len(points),))
-
-
 CAMERA = (-0.5, 0.0, 0.5)
-HULL = CloudFitSettings(fit_surface="hull", visible_score=False, lying_axis_refits=0)
-"""The cloud fit of stop 29: the hull only, ranked by the mesh fit's scores."""
+HULL = STOP29_FIT
 
 
 def _seen(points, normals, camera=CAMERA):
-    """The points whose surface faces the camera (the back is never seen), above 6 mm."""
-    camera = np.asarray(camera)
-    facing = np.sum((camera - points) * normals, axis=1) > 0
-    return points[facing & (points[:, 2] > 0.006)]
+    return seen_from(points, normals, camera)
 
 
 def test_fit_of_a_half_seen_upright_cylinder():
@@ -165,7 +158,7 @@ def test_fit_of_a_half_seen_upright_cylinder():
     top = np.column_stack([c[0] + rho * np.cos(phi), c[1] + rho * np.sin(phi), np.full(2000, h)])
     pts = np.vstack([_seen(wall, n_wall), top])
     pts = pts + rng.normal(0.0, 0.001, pts.shape)
-    fit = fit_cloud(_seg(pts)).fit
+    fit = fit_cloud(segmentation_of(pts)).fit
     best = fit.best
     assert best.kind == "cylinder"
     assert best.sizes["diameter"] == pytest.approx(2 * r, abs=0.003)
@@ -182,7 +175,7 @@ def test_fit_of_a_half_seen_sphere_on_the_table():
     v /= np.linalg.norm(v, axis=1, keepdims=True)
     pts = _seen(c + r * v, v)
     pts = pts + rng.normal(0.0, 0.001, pts.shape)
-    best = fit_cloud(_seg(pts)).fit.best
+    best = fit_cloud(segmentation_of(pts)).fit.best
     assert best.kind == "sphere"
     assert best.sizes["diameter"] == pytest.approx(2 * r, abs=0.003)
     np.testing.assert_allclose(best.pose.position, c, atol=0.003)
@@ -201,7 +194,7 @@ def test_fit_of_a_flat_box_seen_from_one_side():
             faces.append((p + [0.0, 0.0, half[2]], n))
     pts = np.vstack([_seen(p, n) for p, n in faces])
     pts = pts + rng.normal(0.0, 0.001, pts.shape)
-    best = fit_cloud(_seg(pts)).fit.best
+    best = fit_cloud(segmentation_of(pts)).fit.best
     assert best.kind == "box"
     assert best.sizes["thickness"] == pytest.approx(0.025, abs=0.004)
     assert sorted([best.sizes["width"], best.sizes["length"]]) == pytest.approx([0.08, 0.12], abs=0.005)
@@ -227,8 +220,8 @@ def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
     normals = np.column_stack([np.cos(theta), np.zeros_like(y), np.sin(theta)])
     rod = np.column_stack([r * np.cos(theta), y, r + r * np.sin(theta)])
     pts = _noisy_along_rays(_seen(rod, normals), rng)
-    along = fit_cloud(_seg(pts), kind="cylinder", viewpoint=CAMERA).fit.best
-    silhouette = fit_cloud(_seg(pts), kind="cylinder").fit.best
+    along = fit_cloud(segmentation_of(pts), kind="cylinder", viewpoint=CAMERA).fit.best
+    silhouette = fit_cloud(segmentation_of(pts), kind="cylinder").fit.best
     assert along.sizes["diameter"] == pytest.approx(2 * r, abs=0.001)
     assert silhouette.sizes["diameter"] < 2 * r - 0.002  # the bias the along-ray fit removes
     assert along.pose.position[2] == pytest.approx(r, abs=0.001)
@@ -238,7 +231,7 @@ def test_fit_along_the_rays_removes_the_silhouettes_pull_towards_the_camera():
     v = rng.normal(size=(12000, 3))
     v /= np.linalg.norm(v, axis=1, keepdims=True)
     ball = _noisy_along_rays(_seen(c + rb * v, v), rng)
-    best = fit_cloud(_seg(ball), viewpoint=CAMERA).fit.best
+    best = fit_cloud(segmentation_of(ball), viewpoint=CAMERA).fit.best
     assert best.kind == "sphere"
     assert best.sizes["diameter"] == pytest.approx(2 * rb, abs=0.001)
     np.testing.assert_allclose(best.pose.position, c, atol=0.001)
@@ -270,8 +263,8 @@ def test_the_hull_caps_a_cylinder_s_circle_only_beyond_its_seen_width():
     pts, normals = _upright_revolved(rng, bottle)
     seen = _noisy_along_rays(_seen(pts, normals), rng, sigma=0.001)
     one_pass = CloudFitSettings()  # (the default: the hull of what is seen, no mirrored back)
-    kept = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA, settings=one_pass).fit.best
-    capped = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA,
+    kept = fit_cloud(segmentation_of(seen), kind="cylinder", viewpoint=CAMERA, settings=one_pass).fit.best
+    capped = fit_cloud(segmentation_of(seen), kind="cylinder", viewpoint=CAMERA,
                        settings=CloudFitSettings(seen_width_margin=-1.0)).fit.best  # fmt: skip
     assert kept.sizes["diameter"] == pytest.approx(0.06, abs=0.003)
     assert capped.sizes["diameter"] < 0.06 - 0.005
@@ -279,9 +272,9 @@ def test_the_hull_caps_a_cylinder_s_circle_only_beyond_its_seen_width():
     oval = [(0.0, 0.0), (0.029, 0.0), (0.029, 0.14), (0.0, 0.14)]
     pts, normals = _upright_revolved(rng, oval, squash=0.0485 / 0.029)
     seen = _noisy_along_rays(_seen(pts, normals), rng, sigma=0.001)
-    flat = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA, settings=one_pass).fit.best
+    flat = fit_cloud(segmentation_of(seen), kind="cylinder", viewpoint=CAMERA, settings=one_pass).fit.best
     assert flat.sizes["diameter"] < 0.085  # the hull's section, not the wide face's circle (over 10 cm)
-    with_rule_off = fit_cloud(_seg(seen), kind="cylinder", viewpoint=CAMERA,
+    with_rule_off = fit_cloud(segmentation_of(seen), kind="cylinder", viewpoint=CAMERA,
                               settings=CloudFitSettings(hull_caps_circle=False)).fit.best  # fmt: skip
     assert with_rule_off.sizes["diameter"] > 0.1
 
@@ -327,7 +320,7 @@ def test_a_sphere_resting_on_the_table_and_the_visible_surface_s_choice_of_kind(
     rng = np.random.default_rng(7)
     resting = dataclasses.replace(HULL, sphere_on_table=True, sphere_margin=0.0, seen_width_margin=-1.0)
     free = dataclasses.replace(HULL, sphere_on_table=False, sphere_margin=-1.0, seen_width_margin=-1.0)
-    across = _seg(_lying_spheroid(rng, 90.0))  # (the camera looks along +x)
+    across = segmentation_of(_lying_spheroid(rng, 90.0))  # (the camera looks along +x)
     assert fit_cloud(across, settings=free, viewpoint=CAMERA).fit.best.kind == "cylinder"
     chosen = fit_cloud(across, settings=resting, viewpoint=CAMERA).fit.best
     assert chosen.kind == "sphere"
@@ -335,12 +328,13 @@ def test_a_sphere_resting_on_the_table_and_the_visible_surface_s_choice_of_kind(
     assert chosen.sizes["diameter"] == pytest.approx(0.066, abs=0.008)
     loose = next(c for c in fit_cloud(across, settings=free, viewpoint=CAMERA).fit.candidates if c.kind == "sphere")
     assert loose.sizes["diameter"] > 0.085  # what the resting fit avoids
-    along = _seg(_lying_spheroid(rng, 0.0))
+    along = segmentation_of(_lying_spheroid(rng, 0.0))
     assert fit_cloud(along, settings=resting, viewpoint=CAMERA).fit.best.kind == "cylinder"
     rb, c = 0.035, np.array([0.0, 0.03, 0.035])
     v = rng.normal(size=(12000, 3))
     v /= np.linalg.norm(v, axis=1, keepdims=True)
-    ball = fit_cloud(_seg(_noisy_along_rays(_seen(c + rb * v, v), rng)), settings=resting, viewpoint=CAMERA).fit.best
+    seen = segmentation_of(_noisy_along_rays(_seen(c + rb * v, v), rng))
+    ball = fit_cloud(seen, settings=resting, viewpoint=CAMERA).fit.best
     assert ball.kind == "sphere"
     assert ball.sizes["diameter"] == pytest.approx(2 * rb, abs=0.001)
     np.testing.assert_allclose(ball.pose.position, c, atol=0.001)
@@ -362,7 +356,7 @@ def test_the_seen_centre_of_mass_of_a_knife_lies_near_its_handle():
     rng = np.random.default_rng(6)
     handle = np.column_stack([rng.uniform(0.0, 0.08, 4000), rng.uniform(-0.01, 0.01, 4000), np.full(4000, 0.02)])
     blade = np.column_stack([rng.uniform(0.08, 0.20, 6000), rng.uniform(-0.01, 0.01, 6000), np.full(6000, 0.002)])
-    seg = _seg(np.vstack([handle, blade]))
+    seg = segmentation_of(np.vstack([handle, blade]))
     com = seen_centre_of_mass(seg, cell=0.005)
     assert com[0] == pytest.approx(0.0530, abs=0.002)
     assert com[1] == pytest.approx(0.0, abs=0.001)
@@ -379,13 +373,13 @@ def test_the_height_field_of_a_seen_box_is_its_volume():
 
     rng = np.random.default_rng(8)
     top = np.column_stack([rng.uniform(0.0, 0.04, 6000), rng.uniform(0.0, 0.03, 6000), np.full(6000, 0.02)])
-    field = height_field(_seg(np.clip(top, 0.0, [0.0399, 0.0299, 1.0])), 0.005)
+    field = height_field(segmentation_of(np.clip(top, 0.0, [0.0399, 0.0299, 1.0])), 0.005)
     mesh = field.mesh()
     assert mesh.is_watertight
     assert mesh.volume == pytest.approx(0.04 * 0.03 * 0.02, rel=1e-6)
     np.testing.assert_allclose(field.centre_of_mass(), [0.02, 0.015, 0.01], atol=1e-6)
     with pytest.raises(ValueError, match="positive cell"):
-        height_field(_seg(top), 0.0)
+        height_field(segmentation_of(top), 0.0)
 
 
 def test_a_lying_spoon_s_height_field_keeps_its_handle():
@@ -406,7 +400,7 @@ def test_a_lying_spoon_s_height_field_keeps_its_handle():
     bowl, n_bowl = v * semi + [length + 0.03, 0.0, 0.0], v / semi
     for camera in (CAMERA, (0.0, -0.5, 0.5), (0.4, 0.3, 0.5)):
         pts = np.vstack([_seen(rod, n_rod, camera), _seen(bowl, n_bowl, camera)])
-        seg = _seg(pts + rng.normal(0.0, 0.001, pts.shape))
+        seg = segmentation_of(pts + rng.normal(0.0, 0.001, pts.shape))
         hull = fit_cloud(seg, settings=HULL, viewpoint=camera).fit.best
         field = fit_cloud(seg, settings=dataclasses.replace(HULL, fit_surface="height_field"), viewpoint=camera)
         field = field.fit.best
@@ -420,7 +414,7 @@ def test_a_lying_spoon_s_height_field_keeps_its_handle():
     with pytest.raises(TemplateError, match="fit_surface must be one of hull, height_field, both, got 'mesh'"):
         CloudFitSettings(fit_surface="mesh")
     flat = np.column_stack([rng.uniform(0, 0.1, 500), rng.uniform(0, 0.1, 500), np.full(500, -0.001)])
-    below = _seg(np.vstack([flat, flat + [0.0, 0.0, 0.0005]]))  # every point under the table plane
+    below = segmentation_of(np.vstack([flat, flat + [0.0, 0.0, 0.0005]]))  # every point under the table plane
     with pytest.raises(TemplateError, match="no height field to fit: a height field needs points above the table"):
         fit_cloud(below, settings=CloudFitSettings(fit_surface="height_field"))
 
@@ -467,6 +461,10 @@ def test_pipeline_trial_on_the_ground_truth_skips_perception():
     assert trial.stage == "execution" and trial.cloud_points == 0 and trial.fit_errors is None
     mesh_fit = fit_template(load("ycb_gelatin_box").mesh()).best
     assert trial.template.kind == mesh_fit.kind and trial.template.sizes == mesh_fit.sizes
+    # where no approach clears, the truth's reason names the object, not a camera it did not use
+    blocked = run_trial("cdb_binoculars", seed=0, settings=truth)
+    assert blocked.stage == "placement" and blocked.outcome.status == "invalid"
+    assert blocked.outcome.reason.startswith("placement: no approach clears the object (")
 
 
 def test_a_seen_large_ball_is_approached_straight_from_above_and_a_known_one_tilted(tmp_path):
@@ -491,6 +489,35 @@ def test_a_seen_large_ball_is_approached_straight_from_above_and_a_known_one_til
     assert truth.placement.approach == "above, tilt 30 deg"
     objects_rule = dataclasses.replace(PipelineSettings(), seen_large_sphere=PlacementRules().large_sphere)
     assert run_trial(path, seed=1, settings=objects_rule).placement.approach == "above, tilt 30 deg"
+
+
+def test_a_seen_flat_object_s_pinch_is_sized_from_the_points_under_it(tmp_path):
+    import trimesh
+
+    from vmgrasp.objects import EverydayObject
+    from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
+
+    # a 12 x 7 cm plate 8 mm thick with a 2.6 cm block on its middle: two convex pieces
+    plate = trimesh.creation.box(extents=(0.12, 0.07, 0.008))
+    plate.apply_translation((0, 0, 0.004))
+    block = trimesh.creation.box(extents=(0.04, 0.04, 0.026))
+    block.apply_translation((0, 0, 0.013))
+    pieces = []
+    for k, part in enumerate((plate, block)):
+        pieces.append(tmp_path / f"plate_{k}.obj")
+        part.export(pieces[-1])
+    obj = EverydayObject(name="plate_with_block", pieces=tuple(pieces), category="box", source="generated")
+    seen = run_trial(obj, seed=1)
+    assert seen.template.kind == "box" and seen.placement.approach == "table edge"
+    # the pinched end is the plate's 8 mm, as the camera's points there say (their 95th
+    # percentile above the table: the noise adds a millimetre or two) ...
+    assert seen.placement.template.thickness == pytest.approx(0.008, abs=0.002)
+    assert seen.success, seen.outcome.reason
+    # ... where the completed cloud's hull slopes from the block down to the plate's end
+    hull = run_trial(obj, seed=1, settings=dataclasses.replace(PipelineSettings(), seen_pinch_surface="hull"))
+    assert hull.placement.template.thickness > 0.013
+    with pytest.raises(ValueError, match="seen_pinch_surface"):
+        PipelineSettings(seen_pinch_surface="points")
 
 
 def test_pipeline_trial_with_the_object_outside_the_view_is_a_segmentation_failure():

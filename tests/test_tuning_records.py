@@ -215,6 +215,16 @@ def test_the_pipeline_search_s_synthetic_shapes_have_their_declared_sizes(tmp_pa
             expected = sizes
         elif shape in ("cylinder", "tapered"):
             expected = (sizes[0], sizes[0], sizes[1])
+        elif shape == "box":
+            expected = sizes
+        elif shape == "plate":  # a plate and a block on its middle: two pieces
+            length, width, thick, block, tall = sizes
+            expected = (length, width, tall)
+            assert len(obj.pieces) == 2
+        elif shape == "paddle":  # a handle and a blade along x, overlapping by 2 mm: two pieces
+            thick, width, length = sizes
+            expected = (length, width, thick)
+            assert len(obj.pieces) == 2
         elif shape == "hammer":  # a handle along x and a head across its end, overlapping by 2 mm: two pieces
             d, length, head = sizes
             expected = (length + d - 0.002, head, d)

@@ -6,27 +6,14 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from clouds import STOP29_FIT as STOP29
+from clouds import UP, seen_from, segmentation_of
 
 from vmgrasp.errors import TemplateError
 from vmgrasp.objects.fit import RESIDUAL_SCALE, TemplateCandidate
 from vmgrasp.perception.cloud_fit import CloudFitSettings, _band_axis, fit_cloud
-from vmgrasp.perception.segmentation import Segmentation
 from vmgrasp.perception.visible_score import primitive_samples, visible_coverage, visible_score
 from vmgrasp.poses import Pose
-
-UP = np.array([0.0, 0.0, 1.0])
-STOP29 = CloudFitSettings(fit_surface="hull", visible_score=False, lying_axis_refits=0)
-"""The cloud fit before the seen surface scored its candidates."""
-
-
-def _seg(points):
-    return Segmentation(object_points=points, normal=UP, offset=0.0, table_points=1000, clusters=(len(points),))
-
-
-def _seen(points, normals, camera):
-    """The points whose surface faces the camera (the back is never seen), above 6 mm."""
-    facing = np.sum((np.asarray(camera) - points) * normals, axis=1) > 0
-    return points[facing & (points[:, 2] > 0.006)]
 
 
 def _candidate(kind, sizes, position=(0.0, 0.0, 0.0), quaternion=(1.0, 0.0, 0.0, 0.0), shape=1.0):
@@ -66,10 +53,10 @@ def test_the_seen_coverage_of_a_ball_counts_only_what_faces_the_camera():
     ball = _candidate("sphere", {"diameter": 0.1}, (0.0, 0.0, 0.05))
     camera = np.array([0.0, 0.0, 50.0])
     expected = (1 - math.cos(math.radians(45.6))) / (1 - math.cos(math.radians(75)))
-    coverage = visible_coverage(ball, cap, _seg(cap), camera, 0.0005, 75.0, 0.005)
+    coverage = visible_coverage(ball, cap, segmentation_of(cap), camera, 0.0005, 75.0, 0.005)
     assert coverage == pytest.approx(expected, abs=0.03)
     # seen from below the table, nothing of it faces the camera above the floor
-    assert visible_coverage(ball, cap, _seg(cap), np.array([0.0, 0.0, -50.0]), 0.0005, 75.0, 0.005) == 0.0
+    assert visible_coverage(ball, cap, segmentation_of(cap), np.array([0.0, 0.0, -50.0]), 0.0005, 75.0, 0.005) == 0.0
     # the score: the shape term times coverage * exp(-residual / (RESIDUAL_SCALE * scale))
     shaped = _candidate("sphere", {"diameter": 0.1}, (0.0, 0.0, 0.05), shape=0.8)
     by_hand = 0.8 * 0.5 * math.exp(-0.002 / (RESIDUAL_SCALE * 0.1))
@@ -106,8 +93,8 @@ def test_a_lying_hammer_s_handle_is_found_beside_its_head():
     for yaw in (25.0, 110.0, 160.0):
         for camera in ((-0.5, 0.0, 0.5), (0.0, -0.5, 0.5), (0.4, 0.3, 0.5)):
             pts, nrm, axis = _hammer(rng, yaw)
-            seen = _seen(pts, nrm, camera)
-            seg = _seg(seen + rng.normal(0.0, 0.001, seen.shape))
+            seen = seen_from(pts, nrm, camera)
+            seg = segmentation_of(seen + rng.normal(0.0, 0.001, seen.shape))
             assert fit_cloud(seg, settings=STOP29, viewpoint=camera).fit.best.kind == "box"
             best = fit_cloud(seg, viewpoint=camera).fit.best
             assert best.kind == "cylinder"
@@ -125,7 +112,7 @@ def test_a_lying_cylinder_s_axis_is_refitted_to_its_held_band():
     (beyond 10 cm) drops out and the axis comes back to within 1 deg of x in three passes."""
     rng = np.random.default_rng(5)
     pts, nrm, axis = _hammer(rng, 0.0)
-    seen = _seen(pts, nrm, (0.0, 0.0, 0.5))
+    seen = seen_from(pts, nrm, (0.0, 0.0, 0.5))
     off = np.array([math.cos(math.radians(15)), math.sin(math.radians(15)), 0.0])
     refit = off
     for _ in range(3):

@@ -49,7 +49,7 @@ from vmgrasp.grasps import for_template
 from vmgrasp.objects import EverydayObject, TemplateCandidate, fit_template, load
 from vmgrasp.outcome import Outcome
 from vmgrasp.perception.camera import DepthCamera
-from vmgrasp.perception.cloud_fit import CloudFit, CloudFitSettings, fit_cloud
+from vmgrasp.perception.cloud_fit import CloudFit, CloudFitSettings, completed_cloud, fit_cloud
 from vmgrasp.perception.noise import DepthNoise
 from vmgrasp.perception.scene import camera_scene
 from vmgrasp.perception.seen_mass import seen_centre_of_mass
@@ -100,6 +100,13 @@ class PipelineSettings:
             above than tilted 30 deg; 1.0: every seen sphere straight from above first
             (chosen in benchmarks/tune_pipeline.py: 37 of 90 against 33 for the objects'
             8 cm).
+        seen_pinch_surface: what a flat box's pinch band is sized from (the placement
+            rule's ``pinch_band``) for what the camera saw: "hull", samples on the
+            completed cloud's convex hull, or "cloud", the camera's points and their
+            shadows on the table (vmgrasp.perception.cloud_fit.completed_cloud). The hull of
+            a flat tool spans its thick part and its thin one, and its top slopes between
+            them: at a pair of scissors' blades it stood 1.6 cm where they are 1.1 cm;
+            the points there are the blades' own (chosen in benchmarks/tune_pipeline.py).
     """
 
     camera: DepthCamera = field(default_factory=DepthCamera)
@@ -117,6 +124,11 @@ class PipelineSettings:
     seen_com_margin: float = 0.03
     seen_com_fallbacks: tuple[float, ...] = (0.01,)
     seen_large_sphere: float = 1.0
+    seen_pinch_surface: str = "cloud"
+
+    def __post_init__(self) -> None:
+        if self.seen_pinch_surface not in ("hull", "cloud"):
+            raise ValueError(f"seen_pinch_surface must be 'hull' or 'cloud', not {self.seen_pinch_surface!r}")
 
 
 @dataclass(frozen=True)
@@ -336,7 +348,8 @@ def run_trial_traced(
             com = seen_centre_of_mass(seg, s.com_cell) if s.com_cell > 0 else None
             rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin, large_sphere=s.seen_large_sphere,
                                         com_margin_fallbacks=s.seen_com_fallbacks)  # fmt: skip
-            placement = place(fit.fit, seen, kind=kind, rules=rules, settings=s.plan, com=com)
+            surface = completed_cloud(seg) if s.seen_pinch_surface == "cloud" else None
+            placement = place(fit.fit, seen, kind=kind, rules=rules, settings=s.plan, com=com, surface=surface)
     lap("placement")
     if placement is not None:
         candidate = placement.candidate
@@ -347,7 +360,8 @@ def run_trial_traced(
         return stopped("fit", "failure", f"fit: no fitted template is within what the hand can grasp ({why})")
     if not placement.clear:
         short = f"({placement.closest}, {placement.margin * 1000:.1f} mm short)"
-        return stopped("placement", "invalid", f"placement: no approach clears what the camera saw {short}")
+        what = "the object" if s.ground_truth else "what the camera saw"
+        return stopped("placement", "invalid", f"placement: no approach clears {what} {short}")
     try:
         grasp = for_template(placement.template.kind).name
         plan = make_plan(placement.template, overrides=s.plan.overrides_for(grasp), pregrasp=s.plan.pregrasp_for(grasp),

@@ -571,6 +571,7 @@ def place(
     rules: PlacementRules | None = None,
     settings: PlanSettings | None = None,
     com: np.ndarray | None = None,
+    surface: np.ndarray | None = None,
 ) -> Placement | None:
     """Choose the template and the approach for an object on a table (module docstring).
 
@@ -582,6 +583,9 @@ def place(
         settings: per grasp type, the pre-grasp fields and parameters to plan with.
         com: [m] the object's centre of mass in the world (default: its collision hulls'
             at uniform density; the pipeline passes what the camera's cloud says).
+        surface: [m] points on the object's surface in the world, for the pinch's band
+            (default: samples on its collision hulls; the pipeline can pass the camera's
+            points and their shadows, :func:`vmgrasp.perception.cloud_fit.completed_cloud`).
 
     Returns:
         The first placement that clears, or the one with the largest margin if none
@@ -590,7 +594,10 @@ def place(
     rules = rules or PlacementRules()
     settings = settings or PlanSettings()
     points = object_points(real)
-    surface = object_surface(real) if rules.pinch_band > 0 else None
+    if rules.pinch_band <= 0:
+        surface = None
+    elif surface is None:
+        surface = object_surface(real)
     if not rules.lying_edge:
         com = None
     elif com is None:
