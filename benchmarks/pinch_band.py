@@ -26,16 +26,13 @@ import time
 from pathlib import Path
 
 import mujoco
-import trimesh
 
-from vmgrasp.execution import MeshShape, RealObject
 from vmgrasp.objects import load
-from vmgrasp.perception.cloud_fit import completed_cloud, fit_cloud
+from vmgrasp.perception.cloud_fit import fit_cloud
 from vmgrasp.perception.scene import camera_scene
-from vmgrasp.perception.seen_mass import seen_centre_of_mass
 from vmgrasp.perception.segmentation import segment
-from vmgrasp.sweeps.pipeline import PipelineSettings, trial_pose
-from vmgrasp.sweeps.placement import _sized_at_pinch, object_surface, place
+from vmgrasp.sweeps.pipeline import PipelineSettings, place_seen, trial_pose
+from vmgrasp.sweeps.placement import _sized_at_pinch, object_surface
 from vmgrasp.templates import FlatBox
 
 HERE = Path(__file__).parent
@@ -60,15 +57,7 @@ def seen_pinch(obj, seed: int, surface: str) -> tuple[float, float] | None:
     depth = camera.capture(camera_scene([real]), s.noise, seed=seed)
     seg = segment(camera.points(depth), dataclasses.replace(s.segmentation, seed=seed))
     fit = fit_cloud(seg, settings=s.fit, viewpoint=camera.position)
-    with tempfile.TemporaryDirectory(prefix="vmgrasp-seen-") as tmp:
-        hull_path = Path(tmp) / "seen.obj"
-        trimesh.Trimesh(fit.hull_vertices, fit.hull_faces).export(hull_path)
-        seen = RealObject(shape=MeshShape(pieces=(str(hull_path),)), friction=s.friction)
-        rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin, large_sphere=s.seen_large_sphere,
-                                    com_margin_fallbacks=s.seen_com_fallbacks)  # fmt: skip
-        points = completed_cloud(seg) if surface == "cloud" else None
-        placement = place(fit.fit, seen, rules=rules, settings=s.plan, com=seen_centre_of_mass(seg, s.com_cell),
-                          surface=points)  # fmt: skip
+    placement = place_seen(seg, fit, s)
     if placement is None or not isinstance(placement.template, FlatBox) or placement.support is None:
         return None
     _, truth = _sized_at_pinch(placement.template, object_surface(real), s.rules.pinch_band)

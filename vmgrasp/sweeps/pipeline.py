@@ -105,8 +105,9 @@ class PipelineSettings:
             completed cloud's convex hull, or "cloud", the camera's points and their
             shadows on the table (vmgrasp.perception.cloud_fit.completed_cloud). The hull of
             a flat tool spans its thick part and its thin one, and its top slopes between
-            them: at a pair of scissors' blades it stood 1.6 cm where they are 1.1 cm;
-            the points there are the blades' own (chosen in benchmarks/tune_pipeline.py).
+            them: at the ContactDB scissors' end it stood 15.3-15.9 mm where the real band
+            is 11.3 mm, the points 13.6-14.0 (chosen on the band's measured thickness:
+            benchmarks/pinch_band.py).
     """
 
     camera: DepthCamera = field(default_factory=DepthCamera)
@@ -263,6 +264,27 @@ def retreat_direction(placement: Placement, palm: Pose) -> np.ndarray:
     return d / np.linalg.norm(d)
 
 
+def place_seen(
+    seg: Segmentation, fit: CloudFit, settings: PipelineSettings, *, kind: str | None = None
+) -> Placement | None:
+    """The placement rule run on what the camera saw: the completed cloud's hull standing on
+    the seen table, its centre of mass from the cloud (``com_cell``), the pinch's band from
+    the camera's points (``seen_pinch_surface``) and the seen-object margins of ``settings``
+    (vmgrasp.sweeps.placement.place; None when no candidate is graspable)."""
+    import trimesh
+
+    s = settings
+    with tempfile.TemporaryDirectory(prefix="vmgrasp-seen-") as tmp:
+        hull_path = Path(tmp) / "seen.obj"
+        trimesh.Trimesh(fit.hull_vertices, fit.hull_faces).export(hull_path)
+        seen = RealObject(shape=MeshShape(pieces=(str(hull_path),)), friction=s.friction)
+        com = seen_centre_of_mass(seg, s.com_cell) if s.com_cell > 0 else None
+        rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin, large_sphere=s.seen_large_sphere,
+                                    com_margin_fallbacks=s.seen_com_fallbacks)  # fmt: skip
+        surface = completed_cloud(seg) if s.seen_pinch_surface == "cloud" else None
+        return place(fit.fit, seen, kind=kind, rules=rules, settings=s.plan, com=com, surface=surface)
+
+
 def run_trial(
     obj: EverydayObject | str | Path,
     *,
@@ -339,17 +361,7 @@ def run_trial_traced(
             return stopped("fit", "failure", f"fit: {exc}")
         candidate = fit.best
         lap("fit")
-        with tempfile.TemporaryDirectory(prefix="vmgrasp-seen-") as tmp:
-            import trimesh
-
-            hull_path = Path(tmp) / "seen.obj"
-            trimesh.Trimesh(fit.hull_vertices, fit.hull_faces).export(hull_path)
-            seen = RealObject(shape=MeshShape(pieces=(str(hull_path),)), friction=s.friction)
-            com = seen_centre_of_mass(seg, s.com_cell) if s.com_cell > 0 else None
-            rules = dataclasses.replace(s.rules, com_margin=s.seen_com_margin, large_sphere=s.seen_large_sphere,
-                                        com_margin_fallbacks=s.seen_com_fallbacks)  # fmt: skip
-            surface = completed_cloud(seg) if s.seen_pinch_surface == "cloud" else None
-            placement = place(fit.fit, seen, kind=kind, rules=rules, settings=s.plan, com=com, surface=surface)
+        placement = place_seen(seg, fit, s, kind=kind)
     lap("placement")
     if placement is not None:
         candidate = placement.candidate
