@@ -50,10 +50,21 @@ STOP30 = {"seen_pinch_surface": "hull"}
 """The pipeline's stop-31 choice, off: the candidates compared before it keep their meaning."""
 
 
+STOP31_RULES = {"top_sphere": False}
+"""The placement rule's stop-32 choice (a wide can's top as a sphere), off: the candidates
+compared before it keep their meaning."""
+
+
+def _before_stop32(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-32 choice off."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP31_RULES))
+
+
 def _with_fit(base: PipelineSettings, **changes) -> PipelineSettings:
-    """``base`` with these changes of its cloud fit's settings (the stop-30 and stop-31 choices off
-    unless changed)."""
-    return dataclasses.replace(base, **STOP30, fit=dataclasses.replace(base.fit, **{**STOP29_FIT, **changes}))
+    """``base`` with these changes of its cloud fit's settings (the stop-30, stop-31 and stop-32
+    choices off unless changed)."""
+    fit = dataclasses.replace(base.fit, **{**STOP29_FIT, **changes})
+    return _before_stop32(dataclasses.replace(base, **STOP30, fit=fit))
 
 
 def _fit(**changes) -> PipelineSettings:
@@ -155,7 +166,7 @@ CANDIDATES = {
     "hull and height field 3 mm, lying axis refitted, scored on the seen surface": _today(
         fit_surface="both", field_cell=0.003, lying_axis_refits=3, visible_score=True),
     "hull and height field 4 mm, lying axis refitted, scored on the seen surface (adopted at stop 30)":
-        dataclasses.replace(PipelineSettings(), **STOP30),
+        _before_stop32(dataclasses.replace(PipelineSettings(), **STOP30)),
     "hull and height field 4 mm, every kind from either, lying axis refitted, scored on the seen surface": _today(
         fit_surface="both", field_cell=0.004, lying_axis_refits=3, visible_score=True, field_all_kinds=True),
     "hull and height field 3 mm, scored on the seen surface": _today(
@@ -164,7 +175,10 @@ CANDIDATES = {
         fit_surface="height_field", field_cell=0.004, lying_axis_refits=3, visible_score=True),
     # then (stop 31): a flat box's pinch band sized from the camera's points and their shadows instead of the
     # completed cloud's hull (whose top slopes from a flat tool's thick part over its thin one)
-    "pinch band sized from the seen points (adopted)": PipelineSettings(),
+    "pinch band sized from the seen points (adopted at stop 31)": _before_stop32(PipelineSettings()),
+    # then (stop 32): an upright cylinder too wide for the wrap taken from above as a sphere on its top
+    # (PlacementRules.top_sphere, chosen on generated cylinders: benchmarks/tune_top_sphere.py)
+    "a wide can's top as a sphere (adopted)": PipelineSettings(),
 }
 
 
@@ -185,6 +199,7 @@ SHAPES = {
     "oblate_7x6cm": ("ellipsoid", (0.07, 0.07, 0.06), "fruit"),
     "oblate_8x6.5cm": ("ellipsoid", (0.08, 0.08, 0.065), "fruit"),
     "can_6.5x12cm": ("cylinder", (0.065, 0.12), "can"),
+    "can_9.5x11cm": ("cylinder", (0.095, 0.11), "can"),
     "bottle_5x15cm": ("cylinder", (0.05, 0.15), "bottle"),
     "rod_4x12cm_lying": ("rod", (0.04, 0.12), "tool"),
     "rod_2x11cm_lying": ("rod", (0.02, 0.11), "tool"),

@@ -432,6 +432,23 @@ def test_two_touching_objects_are_one_cluster_and_fit_as_one():
     assert best.kind != "sphere" or best.sizes["diameter"] > 0.09  # not one 6 cm ball
 
 
+def test_a_wide_can_s_sphere_on_its_top_is_scored_against_the_same_rule_on_the_mesh():
+    from vmgrasp.objects import fit_template, load
+    from vmgrasp.sweeps.pipeline import fit_errors
+    from vmgrasp.sweeps.placement import PlacementRules, top_sphere
+
+    can = load("ycb_master_chef_can")
+    pose = Pose((0.03, -0.02, 0.0), (math.cos(0.3), 0.0, 0.0, math.sin(0.3)))
+    rules = PlacementRules()
+    own = top_sphere(fit_template(can.mesh(), kind="cylinder").best, pose, rules)
+    seen = dataclasses.replace(own, pose=pose.compose(own.pose))  # as the pipeline sees it: in the world
+    exact = fit_errors(can, pose, seen, rules)
+    assert exact.kind == "sphere" and exact.centre < 1e-9 and exact.sizes["diameter"] == 0.0
+    # not the mesh's own sphere fit (12.6 cm across, centred on the can's middle)
+    higher = dataclasses.replace(seen, pose=Pose((*seen.pose.position[:2], seen.pose.position[2] + 0.01)))
+    assert fit_errors(can, pose, higher, rules).centre == pytest.approx(0.01, abs=1e-9)
+
+
 def test_pipeline_trial_end_to_end():
     from vmgrasp.sweeps.pipeline import run_trial
 

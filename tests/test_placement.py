@@ -16,7 +16,7 @@ from vmgrasp.execution import RealObject, TableEdge, evaluate
 from vmgrasp.execution.objects import object_from_template
 from vmgrasp.execution.world import TABLE_HALF, build_world
 from vmgrasp.poses import Pose
-from vmgrasp.sweeps.placement import PlacementRules
+from vmgrasp.sweeps.placement import TOP_SPHERE, PlacementRules, placement_candidates, top_sphere
 
 
 def _export(mesh: trimesh.Trimesh, path) -> str:
@@ -346,3 +346,57 @@ def test_a_short_handle_takes_a_smaller_mass_margin_when_the_larger_leaves_no_gr
     grasp = np.asarray(placement.template.pose.position[:2])
     assert (grasp - edge) @ out == pytest.approx(0.045, abs=1e-3)  # the grasp 4.5 cm beyond it
     assert vmgrasp.grasp_object(path, rules=rules).success
+
+
+def _upright_cylinder(path, diameter: float, height: float) -> str:
+    can = trimesh.creation.cylinder(radius=diameter / 2, height=height, sections=48)
+    can.apply_translation((0.0, 0.0, height / 2))
+    return _export(can, path)
+
+
+def test_a_can_too_wide_to_wrap_is_taken_from_above_as_a_sphere_on_its_top(tmp_path):
+    obj = vmgrasp.objects.load(_upright_cylinder(tmp_path / "can.stl", 0.10, 0.14))
+    fit = vmgrasp.fit_template(obj.mesh())
+    cylinder = fit.candidate("cylinder")
+    assert not cylinder.graspable and cylinder.sizes["diameter"] == pytest.approx(0.10, abs=0.002)
+    rules = PlacementRules()
+    candidates = placement_candidates(fit, Pose(), rules)
+    sphere = candidates[[c.derived_from for c in candidates].index("cylinder")]
+    assert sphere.kind == "sphere" and sphere.graspable
+    assert sphere.sizes["diameter"] == cylinder.sizes["diameter"]
+    # the centre on the axis, drop x radius below the top (14 cm): 14 - 0.7 x 5 = 10.5 cm
+    assert rules.top_sphere_drop == 0.7
+    np.testing.assert_allclose(sphere.pose.position, (0.0, 0.0, 0.105), atol=0.002)
+    assert sphere.reason.startswith("sphere on the top of an upright cylinder too wide to wrap (diameter 10.0 cm")
+    # off, or the can lying on its side, or a can the wrap closes on: no such sphere
+    assert all(not c.derived_from for c in placement_candidates(fit, Pose(), PlacementRules(top_sphere=False)))
+    lying = Pose(quaternion=tuple(trimesh.transformations.quaternion_about_axis(np.pi / 2, (1, 0, 0))))
+    assert top_sphere(cylinder, lying, rules) is None
+    narrow = vmgrasp.fit_template(vmgrasp.objects.load(_upright_cylinder(tmp_path / "narrow.stl", 0.06, 0.14)).mesh())
+    assert top_sphere(narrow.candidate("cylinder"), Pose(), rules) is None
+    assert placement_candidates(narrow, Pose(), rules)[0] == narrow.best
+
+
+def test_the_shipped_master_chef_can_is_lifted_from_above_by_its_top():
+    result = vmgrasp.grasp_object("ycb_master_chef_can")  # 9.9 cm across: wider than the wrap's 8.5 cm
+    assert result.template.kind == "sphere" and result.template.derived_from == "cylinder"
+    assert result.placement.approach.startswith(TOP_SPHERE + "above") and result.placement.clear
+    approach = result.placement.template.pose.rotation[:, 0]
+    assert approach[2] < -math.cos(math.radians(50))  # the palm above the can
+    assert result.success, result.outcome.reason
+    assert result.outcome.height_gained >= 0.08
+
+
+def test_a_square_block_s_top_is_tried_at_more_headings_than_a_ball(tmp_path):
+    block = trimesh.creation.box((0.095, 0.095, 0.15))
+    block.apply_translation((0.0, 0.0, 0.075))
+    obj = vmgrasp.objects.load(_export(block, tmp_path / "block.stl"))
+    fit = vmgrasp.fit_template(obj.mesh())
+    assert fit.candidate("cylinder").sizes["diameter"] > 0.1  # wider than the side: the corners stick out
+    placed = vmgrasp.place(fit, obj.real_object())
+    assert placed.candidate.derived_from == "cylinder" and placed.clear
+    # the four headings along its faces: the open thumb meets a corner at each
+    four = vmgrasp.place(fit, obj.real_object(), rules=PlacementRules(top_sphere_headings=4))
+    assert four.candidate.derived_from == "cylinder" and not four.clear and "rh_th" in four.closest
+    heading = placed.template.pose.rotation[:2, 2]  # the heading, horizontally: 45 deg off a face
+    assert abs(abs(heading[0]) - abs(heading[1])) < 1e-6

@@ -172,6 +172,9 @@ class TemplateCandidate:
         graspable: the sizes are within the template class's ``limits``.
         reason: one line: why this score; if not graspable, which size is out of which range.
         shape: [0, 1] the shape rule's part of the score (the score is ``shape`` times the fit).
+        derived_from: the kind of the fitted candidate this one was made from by a
+            placement rule ("cylinder": the sphere on a wide can's top,
+            vmgrasp.sweeps.placement.top_sphere); empty for a fitted candidate.
     """
 
     kind: str
@@ -183,6 +186,7 @@ class TemplateCandidate:
     reason: str
     coverage: float = 1.0
     shape: float = 1.0
+    derived_from: str = ""
 
     def template(self) -> Template:
         """The vmgrasp template of this candidate.
@@ -207,6 +211,7 @@ class TemplateCandidate:
             "coverage": self.coverage,
             "graspable": self.graspable,
             "reason": self.reason,
+            **({"derived_from": self.derived_from} if self.derived_from else {}),
         }
 
 

@@ -57,7 +57,7 @@ from vmgrasp.perception.segmentation import Segmentation, SegmentationSettings, 
 from vmgrasp.plan_file import Plan
 from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose, quat_from_axis_angle
-from vmgrasp.sweeps.placement import Placement, PlacementRules, PlanSettings, place
+from vmgrasp.sweeps.placement import Placement, PlacementRules, PlanSettings, place, top_sphere
 
 STAGES = ("segmentation", "fit", "placement", "plan", "reach", "execution")
 """The stages a trial can stop at, in order ("execution": it ran to the judge's outcome)."""
@@ -240,9 +240,16 @@ def trial_pose(seed: int, yaw: float | None, shift: float) -> tuple[Pose, float]
     return Pose((dx, dy, 0.0), tuple(float(v) for v in quat)), yaw
 
 
-def fit_errors(obj: EverydayObject, pose: Pose, fitted: TemplateCandidate) -> FitErrors:
-    """The fitted candidate (world frame) against the real mesh's own fit of that kind at ``pose``."""
-    truth = fit_template(obj.mesh(), kind=fitted.kind).best
+def fit_errors(
+    obj: EverydayObject, pose: Pose, fitted: TemplateCandidate, rules: PlacementRules | None = None
+) -> FitErrors:
+    """The fitted candidate (world frame) against the real mesh's own fit of that kind at
+    ``pose``; a candidate derived by a placement rule (the sphere on a wide can's top)
+    against the same rule (``rules``) applied to the mesh's own fit of the kind it came from,
+    or against that fit itself where the rule does not apply to it (a ball's 12.6 cm cylinder)."""
+    truth = fit_template(obj.mesh(), kind=fitted.derived_from or fitted.kind).best
+    if fitted.derived_from:
+        truth = top_sphere(truth, pose, rules or PlacementRules()) or truth
     true_pose = pose.compose(truth.pose)
     centre = float(np.linalg.norm(np.asarray(fitted.pose.position) - np.asarray(true_pose.position)))
     sizes = {k: float(fitted.sizes[k] - truth.sizes[k]) for k in fitted.sizes}
@@ -366,7 +373,7 @@ def run_trial_traced(
     if placement is not None:
         candidate = placement.candidate
     if not s.ground_truth:  # measured once, on the candidate planned for (never seen by the pipeline)
-        errors = fit_errors(obj, pose, candidate)
+        errors = fit_errors(obj, pose, candidate, s.rules)
     if placement is None:
         why = candidate.reason.split("; ")[-1].removeprefix("not graspable: ")
         return stopped("fit", "failure", f"fit: no fitted template is within what the hand can grasp ({why})")

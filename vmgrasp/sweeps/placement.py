@@ -7,7 +7,14 @@ about its symmetries turns the hand around the object. The rule, the same for ev
 object (no per-object table):
 
 1. **Template kind**: the fit's candidates in their ranking, the first whose sizes the
-   hand can grasp (a box too thick for the pinch falls back to its cylinder, say).
+   hand can grasp (a box too thick for the pinch falls back to its cylinder, say). An
+   upright cylinder too wide for the wrap but within the power sphere's sizes (a 10 cm
+   can) takes its place in the ranking as a sphere of its diameter on its top
+   (``top_sphere``): a person takes a wide can or jar from above, the fingers spread
+   around its rim; the sphere's centre lies ``top_sphere_drop`` of its radius below the
+   cylinder's top, so that the fingers close on the wall below the rim; it is approached
+   as a sphere is, at ``top_sphere_headings`` headings (the open thumb meets a square
+   block's corners at some).
 2. **Approach**, tried in a fixed order of preference per kind; the first whose open hand
    clears the table by ``table_clearance`` and the object by ``object_clearance`` wins:
 
@@ -138,6 +145,15 @@ class PlacementRules:
             open index finger, under its overhanging end, which no real setup arranges).
         rest_time: [s] how long the object is left alone at the edge.
         rest_tolerance: [m] the most its frame may move while it rests.
+        top_sphere: an upright cylinder too wide for the wrap, within the power sphere's
+            diameters, is grasped from above as a sphere of its diameter on its top
+            (module docstring, rule 1).
+        top_sphere_drop: that sphere's centre below the cylinder's top, as a fraction of
+            its radius (1: the centre at the top's depth of a ball; smaller: the hand
+            higher, the fingers closing nearer the rim).
+        top_sphere_headings: headings of the fingers around that sphere, evenly spaced
+            (instead of ``sphere_headings``): a square block's corners, which a ball does
+            not have, stop the open thumb at some headings.
     """
 
     table_clearance: float = 0.002
@@ -167,6 +183,9 @@ class PlacementRules:
     rest_kinds: tuple[str, ...] = ("cylinder", "box")
     rest_time: float = 1.0
     rest_tolerance: float = 0.01
+    top_sphere: bool = True
+    top_sphere_drop: float = 0.7
+    top_sphere_headings: int = 8
 
 
 @dataclass(frozen=True)
@@ -236,9 +255,54 @@ class Placement:
         }
 
 
-def graspable_candidates(fit: TemplateFit, kind: str | None = None) -> list[TemplateCandidate]:
-    """The fit's candidates the hand can grasp, in the fit's ranking (only ``kind`` if given)."""
-    return [c for c in fit.candidates if c.graspable and (kind is None or c.kind == kind)]
+TOP_SPHERE = "top of a wide cylinder, "
+"""The approach label's prefix of a sphere on an upright cylinder's top (rule 1)."""
+
+
+def top_sphere(candidate: TemplateCandidate, object_pose: Pose, rules: PlacementRules) -> TemplateCandidate | None:
+    """The sphere on the top of ``candidate``, a fitted cylinder too wide for the wrap, if
+    it stands upright at ``object_pose`` (the object's frame in the world) and its diameter
+    is within the power sphere's (module docstring, rule 1); else None. The sphere is
+    in the object's frame, as the fit's candidates are."""
+    if candidate.kind != "cylinder" or candidate.graspable:
+        return None
+    diameter, height = candidate.sizes["diameter"], candidate.sizes["height"]
+    lo, hi = Sphere.limits["diameter"]
+    if not (Cylinder.limits["diameter"][1] < diameter and lo <= diameter <= hi):
+        return None
+    rot = candidate.pose.rotation
+    up_world = object_pose.rotation @ rot[:, 2]
+    if abs(up_world @ UP) < np.cos(np.radians(rules.upright_angle)):
+        return None
+    axis = rot[:, 2] if up_world @ UP > 0 else -rot[:, 2]  # in the object's frame, pointing up
+    centre = np.asarray(candidate.pose.position) + axis * (height / 2 - rules.top_sphere_drop * diameter / 2)
+    held = candidate.reason.split("; not graspable: ")[0]
+    return dataclasses.replace(
+        candidate,
+        kind="sphere",
+        sizes={"diameter": diameter},
+        pose=Pose(tuple(float(v) for v in centre), candidate.pose.quaternion),
+        graspable=True,
+        derived_from="cylinder",
+        reason=f"sphere on the top of an upright cylinder too wide to wrap (diameter {diameter * 100:.1f} cm, "
+        f"the wrap's largest {Cylinder.limits['diameter'][1] * 100:g} cm), its centre "
+        f"{rules.top_sphere_drop * diameter / 2 * 1000:.0f} mm below the top; the {held}",
+    )
+
+
+def placement_candidates(
+    fit: TemplateFit, object_pose: Pose, rules: PlacementRules, kind: str | None = None
+) -> list[TemplateCandidate]:
+    """The candidates :func:`place` tries, in order: the fit's graspable ones in its ranking,
+    with an upright cylinder too wide for the wrap replaced by the sphere on its top
+    (:func:`top_sphere`, when ``rules.top_sphere``); only ``kind`` if given."""
+    out = []
+    for c in fit.candidates:
+        if not c.graspable and rules.top_sphere:
+            c = top_sphere(c, object_pose, rules) or c
+        if c.graspable and (kind is None or c.kind == kind):
+            out.append(c)
+    return out
 
 
 def _frame(x: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -402,22 +466,25 @@ def approaches(
     rules: PlacementRules,
     surface: np.ndarray | None = None,
     com: np.ndarray | None = None,
+    sphere_headings: int | None = None,
 ) -> Iterator[tuple[str, Template, TableEdge | None]]:
     """The approaches to try for ``template`` (in the world), in the rule's order: (label,
     turned template, support). ``points`` are the object's vertices in the world [m],
     ``surface`` points sampled on its collision hulls (for the pinch's band; None: not used),
-    ``com`` its centre of mass [m] (for a lying cylinder at a table's edge; None: not used)."""
+    ``com`` its centre of mass [m] (for a lying cylinder at a table's edge; None: not used),
+    ``sphere_headings`` how many headings around a sphere (None: ``rules.sphere_headings``)."""
     cos_up = np.cos(np.radians(rules.upright_angle))
     rot = template.pose.rotation
     centre = np.asarray(template.pose.position)
     if isinstance(template, Sphere):
         tilts = rules.large_sphere_tilts if template.diameter >= rules.large_sphere else rules.sphere_tilts
+        n_headings = rules.sphere_headings if sphere_headings is None else sphere_headings
         for tilt in tilts:
-            for heading in _headings(rules.sphere_headings, np.array([1.0, 0.0, 0.0]), UP):
+            for heading in _headings(n_headings, np.array([1.0, 0.0, 0.0]), UP):
                 t = np.radians(tilt)
                 yield f"above, tilt {tilt:g} deg", _turned(template, _frame(-np.cos(t) * UP + np.sin(t) * heading,
                                                                             heading)), None  # fmt: skip
-        for heading in _headings(rules.sphere_headings, np.array([1.0, 0.0, 0.0]), UP):
+        for heading in _headings(n_headings, np.array([1.0, 0.0, 0.0]), UP):
             yield "side", _turned(template, _frame(heading, UP)), None
     elif isinstance(template, Cylinder):
         axis = rot[:, 2]
@@ -605,10 +672,12 @@ def place(
     best: Placement | None = None
     tried = 0
     rests: dict[TableEdge, bool] = {}
-    for candidate in graspable_candidates(fit, kind):
+    for candidate in placement_candidates(fit, real.pose, rules, kind):
         template = candidate.template()
         template = template.with_pose(real.pose.compose(template.pose))
-        for label, turned, support in approaches(template, points, rules, surface, com):
+        prefix, headings = (TOP_SPHERE, rules.top_sphere_headings) if candidate.derived_from else ("", None)
+        for label, turned, support in approaches(template, points, rules, surface, com, headings):
+            label = prefix + label
             if support is not None and template.kind in rules.rest_kinds:
                 if support not in rests:
                     rests[support] = rests_at_edge(real, support, rules)
