@@ -55,9 +55,22 @@ STOP31_RULES = {"top_sphere": False}
 compared before it keep their meaning."""
 
 
+STOP32_RULES = {"ball_centre_height": 0.0}
+"""The placement rule's stop-33 choice (a small ball's centre further out along the
+fingers), off: the candidates compared before it keep their meaning."""
+STOP32_REPR = ", ball_centre_height=0.0, ball_centre_below=0.08"
+"""Those fields' repr where they keep the earlier behaviour: left out of a candidate's key
+(``_config``), so that its cached trials, run before the fields existed, still count."""
+
+
+def _before_stop33(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-33 choice off."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP32_RULES))
+
+
 def _before_stop32(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the placement rule's stop-32 choice off."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP31_RULES))
+    """``s`` with the placement rule's stop-32 and stop-33 choices off."""
+    return _before_stop33(dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP31_RULES)))
 
 
 def _with_fit(base: PipelineSettings, **changes) -> PipelineSettings:
@@ -178,7 +191,10 @@ CANDIDATES = {
     "pinch band sized from the seen points (adopted at stop 31)": _before_stop32(PipelineSettings()),
     # then (stop 32): an upright cylinder too wide for the wrap taken from above as a sphere on its top
     # (PlacementRules.top_sphere, chosen on generated cylinders: benchmarks/tune_top_sphere.py)
-    "a wide can's top as a sphere (adopted)": PipelineSettings(),
+    "a wide can's top as a sphere (adopted at stop 32)": _before_stop33(PipelineSettings()),
+    # then (stop 33): a small ball on the table set further out along the fingers (PlacementRules.ball_centre_height,
+    # chosen on generated balls: benchmarks/tune_ball_pregrasp.py)
+    "a small ball further out along the fingers (adopted)": PipelineSettings(),
 }
 
 
@@ -287,8 +303,9 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 
 def _config(cand: str) -> str:
-    """A digest of the candidate's settings (their repr) that keys its cached trials."""
-    return hashlib.sha256(repr(CANDIDATES[cand]).encode()).hexdigest()[:16]
+    """A digest of the candidate's settings (their repr, less ``STOP32_REPR``) that keys its
+    cached trials."""
+    return hashlib.sha256(repr(CANDIDATES[cand]).replace(STOP32_REPR, "").encode()).hexdigest()[:16]
 
 
 def _cached(path: Path) -> dict[tuple[str, str, int], tuple[str, str, int, bool, str, str]]:

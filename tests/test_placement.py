@@ -285,7 +285,29 @@ def test_a_large_ball_is_approached_tilted_first_and_lifted(tmp_path):
     # the palm 30 deg from facing straight down
     approach = result.placement.template.pose.rotation[:, 0]
     assert math.degrees(math.acos(-approach[2])) == pytest.approx(30.0, abs=0.5)
+    assert result.placement.pregrasp == {}  # 9 cm: at least ball_centre_below, the registry's pre-grasp
     assert result.success, result.outcome.reason
+
+
+def test_a_small_ball_on_a_table_lies_further_out_along_the_fingers_and_is_lifted(tmp_path):
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=0.0225)
+    ball.apply_translation((0, 0, 0.0225))
+    obj = vmgrasp.objects.load(_export(ball, tmp_path / "ball45.stl"))
+    rules = PlacementRules()
+    assert 0.045 < rules.ball_centre_below and rules.ball_centre_height == 0.11
+    result = vmgrasp.grasp_object(obj)
+    assert result.placement.pregrasp == {"centre_height": 0.11}
+    assert result.placement.to_dict()["pregrasp"] == {"centre_height": 0.11}
+    assert result.plan.pregrasp["centre_height"] == 0.11  # over the registry's 8 cm, its other fields kept
+    assert result.plan.pregrasp["centre_x"] == 0.02
+    assert result.success, result.outcome.reason
+    assert result.outcome.height_gained >= 0.08
+    # 8 cm along the fingers (the registry's): the ball lies under the palm and the
+    # fingers curl onto the table beyond it
+    before = vmgrasp.grasp_object(obj, rules=PlacementRules(ball_centre_height=0.0))
+    assert before.placement.pregrasp == {} and "pregrasp" not in before.placement.to_dict()
+    assert before.plan.pregrasp["centre_height"] == 0.08
+    assert not before.success and abs(before.outcome.height_gained) < 0.005
 
 
 def _lying_cylinder(path, diameter: float, length: float) -> str:
@@ -383,6 +405,7 @@ def test_the_shipped_master_chef_can_is_lifted_from_above_by_its_top():
     assert result.placement.approach.startswith(TOP_SPHERE + "above") and result.placement.clear
     approach = result.placement.template.pose.rotation[:, 0]
     assert approach[2] < -math.cos(math.radians(50))  # the palm above the can
+    assert result.placement.pregrasp == {}  # a sphere on a top keeps the registry's pre-grasp
     assert result.success, result.outcome.reason
     assert result.outcome.height_gained >= 0.08
 

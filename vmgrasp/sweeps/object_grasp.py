@@ -125,7 +125,7 @@ def prepare(
     try:
         grasp = for_template(placement.template.kind).name
         plan = make_plan(placement.template, overrides=settings.overrides_for(grasp),
-                         pregrasp=settings.pregrasp_for(grasp), planner=settings.planner,
+                         pregrasp=placement.pregrasp_with(settings), planner=settings.planner,
                          variant=settings.variant)  # fmt: skip
     except PlanningError as exc:
         return refused("invalid", f"no plan: {exc}"), candidate, placement, None, real

@@ -172,7 +172,7 @@ def run_object_trials(
     for v in variants[1:]:
         try:
             plans[v] = make_plan(placement.template, overrides=settings.overrides_for(grasp_name),
-                                 pregrasp=settings.pregrasp_for(grasp_name), planner=settings.planner,
+                                 pregrasp=placement.pregrasp_with(settings), planner=settings.planner,
                                  variant=v)  # fmt: skip
         except PlanningError as exc:
             plans[v] = f"no plan: {exc}"

@@ -383,8 +383,9 @@ def run_trial_traced(
         return stopped("placement", "invalid", f"placement: no approach clears {what} {short}")
     try:
         grasp = for_template(placement.template.kind).name
-        plan = make_plan(placement.template, overrides=s.plan.overrides_for(grasp), pregrasp=s.plan.pregrasp_for(grasp),
-                         planner=s.plan.planner, variant=s.plan.variant)  # fmt: skip
+        plan = make_plan(placement.template, overrides=s.plan.overrides_for(grasp),
+                         pregrasp=placement.pregrasp_with(s.plan), planner=s.plan.planner,
+                         variant=s.plan.variant)  # fmt: skip
     except PlanningError as exc:
         lap("plan")
         return stopped("plan", "invalid", f"plan: {exc}")

@@ -20,7 +20,9 @@ object (no per-object table):
 
    * sphere: from above (the palm facing down), then tilted towards the thumb's side in
      steps, at four headings (a sphere of ``large_sphere`` or more: tilted 30 deg first);
-     then from the side, thumb up;
+     then from the side, thumb up; a sphere under ``ball_centre_below`` (not a top's) is
+     planned with its centre ``ball_centre_height`` along the open fingers, so that they
+     close round a small ball instead of curling onto the table beyond it;
    * upright cylinder (axis within ``upright_angle`` of vertical): from the side, thumb
      up, first across the section's thin direction (the palm on a flattened bottle's
      wide face), then at the other headings; then the same with the grasp raised along
@@ -154,6 +156,19 @@ class PlacementRules:
         top_sphere_headings: headings of the fingers around that sphere, evenly spaced
             (instead of ``sphere_headings``): a square block's corners, which a ball does
             not have, stop the open thumb at some headings.
+        ball_centre_height: [m] a fitted sphere's power-sphere pre-grasp on a table puts
+            the sphere's centre this far along the fingers
+            (``PowerSpherePregrasp.centre_height``; 0: the registry's 8 cm, chosen on
+            balls on a bead stand). On a table, the fingers cannot reach under a small
+            ball: with its centre 8 cm along them, a 4-5 cm ball lies under the palm and
+            the fingers curl onto the table beyond it; further out they close round it
+            (chosen on synthetic balls and round shapes on a table:
+            benchmarks/tune_ball_pregrasp.py). A
+            sphere on a cylinder's top keeps the registry's (its drop was chosen with it).
+        ball_centre_below: [m] ``ball_centre_height`` applies to a fitted sphere smaller
+            than this diameter; a larger ball keeps the registry's 8 cm: tilted first
+            (``large_sphere``), the fingers reach round it, and a 10-11 cm ball set further
+            out slips from their tips (benchmarks/tune_ball_pregrasp.py).
     """
 
     table_clearance: float = 0.002
@@ -186,6 +201,8 @@ class PlacementRules:
     top_sphere: bool = True
     top_sphere_drop: float = 0.7
     top_sphere_headings: int = 8
+    ball_centre_height: float = 0.11
+    ball_centre_below: float = 0.08
 
 
 @dataclass(frozen=True)
@@ -229,6 +246,8 @@ class Placement:
             clearances (negative: closer than they allow, or overlapping).
         closest: which hand geom comes closest, to what.
         tried: how many approaches were tried.
+        pregrasp: pre-grasp fields the placement plans with, over the settings' own
+            (a ball's ``centre_height`` on a table: ``PlacementRules.ball_centre_height``).
     """
 
     candidate: TemplateCandidate
@@ -238,21 +257,31 @@ class Placement:
     margin: float
     closest: str
     tried: int
+    pregrasp: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def clear(self) -> bool:
         """Whether the open hand starts with the rule's clearances."""
         return self.margin >= 0.0
 
+    def pregrasp_with(self, settings: PlanSettings) -> dict[str, Any] | None:
+        """The pre-grasp changes to plan this placement with: the settings' for its grasp
+        type, then the placement's own (None: the registry's pre-grasp)."""
+        grasp = resolve_grasp(self.template, None).name
+        return {**(settings.pregrasp_for(grasp) or {}), **self.pregrasp} or None
+
     def to_dict(self) -> dict:
         """JSON-ready."""
-        return {
+        out = {
             "approach": self.approach,
             "margin": self.margin,
             "closest": self.closest,
             "support": "table edge" if self.support is not None else "table",
             "template": self.template.to_dict(),
         }
+        if self.pregrasp:
+            out["pregrasp"] = dict(self.pregrasp)
+        return out
 
 
 TOP_SPHERE = "top of a wide cylinder, "
@@ -552,15 +581,21 @@ def approaches(
 
 
 def _margin(
-    template: Template, real: RealObject, rules: PlacementRules, settings: PlanSettings
+    template: Template,
+    real: RealObject,
+    rules: PlacementRules,
+    settings: PlanSettings,
+    pregrasp: Mapping[str, Any] | None = None,
 ) -> tuple[float, str] | None:
     """(margin [m], closest pair) of the open hand for ``template``: its least gap to the
     table minus ``table_clearance`` or to the object minus ``object_clearance``; None when
-    the planner refuses the start (the hand inside the template)."""
+    the planner refuses the start (the hand inside the template). ``pregrasp``: the
+    placement's own pre-grasp changes, over the settings'."""
     entry = resolve_grasp(template, None)
+    fields = {**(settings.pregrasp_for(entry.name) or {}), **(pregrasp or {})} or None
     try:
         params = resolve_params(entry, None, settings.overrides_for(entry.name))
-        coupled = build_coupled_model(template, entry, params, entry.pregrasp_from(settings.pregrasp_for(entry.name)))
+        coupled = build_coupled_model(template, entry, params, entry.pregrasp_from(fields))
     except PlanningError:
         return None
     world = build_world(coupled.palm, real, coupled.pregrasp.wrist)
@@ -676,6 +711,10 @@ def place(
         template = candidate.template()
         template = template.with_pose(real.pose.compose(template.pose))
         prefix, headings = (TOP_SPHERE, rules.top_sphere_headings) if candidate.derived_from else ("", None)
+        own = {}
+        if (isinstance(template, Sphere) and not candidate.derived_from and rules.ball_centre_height > 0
+                and template.diameter < rules.ball_centre_below):  # fmt: skip
+            own = {"centre_height": rules.ball_centre_height}
         for label, turned, support in approaches(template, points, rules, surface, com, headings):
             label = prefix + label
             if support is not None and template.kind in rules.rest_kinds:
@@ -684,11 +723,11 @@ def place(
                 if not rests[support]:
                     continue
             tried += 1
-            result = _margin(turned, dataclasses.replace(real, support=support), rules, settings)
+            result = _margin(turned, dataclasses.replace(real, support=support), rules, settings, own)
             if result is None:
                 continue
             if best is None or result[0] > best.margin:
-                best = Placement(candidate, turned, support, label, result[0], result[1], tried)
+                best = Placement(candidate, turned, support, label, result[0], result[1], tried, own)
             if result[0] >= 0.0:
                 return dataclasses.replace(best, tried=tried)
     return None if best is None else dataclasses.replace(best, tried=tried)
