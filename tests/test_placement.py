@@ -423,3 +423,21 @@ def test_a_square_block_s_top_is_tried_at_more_headings_than_a_ball(tmp_path):
     assert four.candidate.derived_from == "cylinder" and not four.clear and "rh_th" in four.closest
     heading = placed.template.pose.rotation[:2, 2]  # the heading, horizontally: 45 deg off a face
     assert abs(abs(heading[0]) - abs(heading[1])) < 1e-6
+
+
+def test_every_planner_and_the_pipeline_plan_a_small_ball_with_the_placements_pregrasp(tmp_path):
+    from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial_traced
+    from vmgrasp.sweeps.placement import PlanSettings
+
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=0.0225)
+    ball.apply_translation((0, 0, 0.0225))
+    path = _export(ball, tmp_path / "ball45.stl")
+    for planner in ("interp", "contact"):
+        result = vmgrasp.grasp_object(path, settings=PlanSettings(planner=planner))
+        assert result.placement.pregrasp == {"centre_height": 0.11}
+        assert result.plan.pregrasp["centre_height"] == 0.11, planner
+    for truth in (True, False):  # the ground truth's fit, and the camera's
+        trial, trace = run_trial_traced(path, seed=0, settings=PipelineSettings(ground_truth=truth))
+        assert trial.placement is not None and trial.placement.template.kind == "sphere"
+        assert trial.placement.pregrasp == {"centre_height": 0.11}, truth
+        assert trace.plan.pregrasp["centre_height"] == 0.11
