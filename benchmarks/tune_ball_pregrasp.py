@@ -11,17 +11,17 @@ small ball, applied below a diameter (``ball_centre_below``): a large ball, tilt
 is reached round from the registry's place. The balls are icospheres generated here
 (BALLS, the same generator as benchmarks/tune_large_sphere.py); beside them, ROUND:
 generated round objects that are not balls but are fitted as spheres under 8 cm (open
-cups of convex wall pieces, bulbs and a knob of a ball and a cylinder, an egg, an oblate
-and a lying spheroid), so that the rule is not chosen on perfect balls alone. Each rests
-on the table, loaded as a user's mesh (default density 700 kg/m^3, friction 1.0), and is
-grasped as in ``vmgrasp objects run``: placed and planned once, then executed at the
-nominal placement and at 4 jittered ones (seed 0); a candidate's score is its successful
-trials. A sphere on a wide cylinder's top keeps the registry's pre-grasp (its drop was
-chosen with it: benchmarks/tune_top_sphere.py).
+cups of convex wall pieces, straight and tapered; bulbs and a knob of a ball and a
+cylinder; an egg, an oblate and a lying spheroid), so that the rule is not chosen on
+perfect balls alone. Each rests on the table, loaded as a user's mesh (default density
+700 kg/m^3, friction 1.0), and is grasped as in ``vmgrasp objects run``: placed and
+planned once, then executed at the nominal placement and at 4 jittered ones (seed 0); a
+candidate's score is its successful trials. A sphere on a wide cylinder's top keeps the
+registry's pre-grasp (its drop was chosen with it: benchmarks/tune_top_sphere.py).
 
     python benchmarks/tune_ball_pregrasp.py [--workers 2]
 
-writes benchmarks/results/tuning/ball_pregrasp/scores.md (about 5 minutes on two cores).
+writes benchmarks/results/tuning/ball_pregrasp/scores.md (about 8 minutes on two cores).
 """
 
 from __future__ import annotations
@@ -46,11 +46,15 @@ from vmgrasp.sweeps.placement import PlacementRules
 BALLS = (0.035, 0.04, 0.045, 0.05, 0.055, 0.06, 0.07, 0.08, 0.09, 0.10, 0.11)
 """[m] the synthetic balls' diameters."""
 ROUND = {
-    # name: (shape, sizes [m]); cups: diameter, height (3 mm walls, open top); bulbs: the ball's diameter, the
-    # neck's diameter and length (lying); the knob: the ball's diameter on an upright stem (diameter, length)
+    # name: (shape, sizes [m]); cups: diameter, height (3 mm walls, open top); tapered cups (a stacking cup's,
+    # wider at the top): top and bottom diameters, height; bulbs: the ball's diameter, the neck's diameter and
+    # length (lying); the knob: the ball's diameter on an upright stem (diameter, length)
     "cup 6 x 5.5 cm": ("cup", (0.06, 0.055)),
     "cup 7 x 6 cm": ("cup", (0.07, 0.06)),
     "cup 5 x 4 cm": ("cup", (0.05, 0.04)),
+    "tapered cup 6 / 4.5 x 5.5 cm": ("tapered", (0.06, 0.045, 0.055)),
+    "tapered cup 7 / 5.5 x 6 cm": ("tapered", (0.07, 0.055, 0.06)),
+    "tapered cup 5 / 3.8 x 4.5 cm": ("tapered", (0.05, 0.038, 0.045)),
     "bulb 6 cm": ("bulb", (0.06, 0.03, 0.04)),
     "bulb 5 cm": ("bulb", (0.05, 0.025, 0.03)),
     "knob 5.5 cm": ("knob", (0.055, 0.02, 0.03)),
@@ -79,7 +83,7 @@ OUT = Path(__file__).parent / "results" / "tuning" / "ball_pregrasp" / "scores.m
 
 def round_object(folder: Path, name: str, shape: str, sizes: tuple[float, ...]) -> EverydayObject:
     """One of ROUND, resting on z = 0, as convex pieces in ``folder``."""
-    slug = name.replace(" ", "_").replace(".", "p")
+    slug = name.replace(" / ", "-").replace(" ", "_").replace(".", "p")
     if shape == "cup":  # 16 wall boxes around a base disc
         d, h = sizes
         wall, n, r = 0.003, 16, d / 2
@@ -90,6 +94,19 @@ def round_object(folder: Path, name: str, shape: str, sizes: tuple[float, ...]) 
             piece.apply_transform(trimesh.transformations.rotation_matrix(2 * np.pi * k / n, [0.0, 0.0, 1.0]))
             parts.append(piece)
         base = trimesh.creation.cylinder(radius=r - 0.001, height=wall, sections=32)
+        base.apply_translation([0.0, 0.0, wall / 2])
+        return _pieces(folder, slug, (*parts, base), "kitchen")
+    if shape == "tapered":  # 16 wall pieces between the bottom's and the top's circles, around a base disc
+        top, bottom, h = sizes
+        wall, n = 0.003, 16
+        parts = []
+        for k in range(n):
+            a0, a1 = 2 * np.pi * k / n, 2 * np.pi * (k + 1.08) / n
+            rims = ((bottom / 2, 0.0), (top / 2, h))
+            corners = [((r + dr) * np.cos(a), (r + dr) * np.sin(a), z)
+                       for r, z in rims for a in (a0, a1) for dr in (0.0, -wall)]  # fmt: skip
+            parts.append(trimesh.convex.convex_hull(np.array(corners)))
+        base = trimesh.creation.cylinder(radius=bottom / 2 - 0.001, height=wall, sections=32)
         base.apply_translation([0.0, 0.0, wall / 2])
         return _pieces(folder, slug, (*parts, base), "kitchen")
     if shape == "bulb":  # a ball with a neck along x (overlapping it by 1 cm), lying
