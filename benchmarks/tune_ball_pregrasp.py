@@ -36,7 +36,7 @@ import mujoco
 import numpy as np
 import trimesh
 from tune_large_sphere import ball, score  # benchmarks/ is on the path when this file is run as a script
-from tune_pipeline import _pieces
+from tune_pipeline import export_pieces
 
 import vmgrasp
 from vmgrasp.atomic import write_text_atomic
@@ -95,7 +95,7 @@ def round_object(folder: Path, name: str, shape: str, sizes: tuple[float, ...]) 
             parts.append(piece)
         base = trimesh.creation.cylinder(radius=r - 0.001, height=wall, sections=32)
         base.apply_translation([0.0, 0.0, wall / 2])
-        return _pieces(folder, slug, (*parts, base), "kitchen")
+        return export_pieces(folder, slug, (*parts, base), "kitchen")
     if shape == "tapered":  # 16 wall pieces between the bottom's and the top's circles, around a base disc
         top, bottom, h = sizes
         wall, n = 0.003, 16
@@ -108,7 +108,7 @@ def round_object(folder: Path, name: str, shape: str, sizes: tuple[float, ...]) 
             parts.append(trimesh.convex.convex_hull(np.array(corners)))
         base = trimesh.creation.cylinder(radius=bottom / 2 - 0.001, height=wall, sections=32)
         base.apply_translation([0.0, 0.0, wall / 2])
-        return _pieces(folder, slug, (*parts, base), "kitchen")
+        return export_pieces(folder, slug, (*parts, base), "kitchen")
     if shape == "bulb":  # a ball with a neck along x (overlapping it by 1 cm), lying
         d, neck_d, neck_l = sizes
         sphere = trimesh.creation.icosphere(subdivisions=3, radius=d / 2)
@@ -117,14 +117,14 @@ def round_object(folder: Path, name: str, shape: str, sizes: tuple[float, ...]) 
         neck.apply_translation([d / 2 + neck_l / 2 - 0.01, 0.0, 0.0])
         for part in (sphere, neck):
             part.apply_translation([0.0, 0.0, d / 2])
-        return _pieces(folder, slug, (sphere, neck), "other")
+        return export_pieces(folder, slug, (sphere, neck), "other")
     if shape == "knob":  # a ball on an upright stem (sunk 5 mm into it)
         d, stem_d, stem_l = sizes
         stem = trimesh.creation.cylinder(radius=stem_d / 2, height=stem_l, sections=32)
         stem.apply_translation([0.0, 0.0, stem_l / 2])
         sphere = trimesh.creation.icosphere(subdivisions=3, radius=d / 2)
         sphere.apply_translation([0.0, 0.0, stem_l + d / 2 - 0.005])
-        return _pieces(folder, slug, (stem, sphere), "other")
+        return export_pieces(folder, slug, (stem, sphere), "other")
     mesh = trimesh.creation.icosphere(subdivisions=3)
     mesh.apply_scale(np.asarray(sizes) / 2)
     mesh.apply_translation([0.0, 0.0, -mesh.bounds[0, 2]])

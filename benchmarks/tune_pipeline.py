@@ -234,7 +234,7 @@ SHAPES = {
 kinds a sphere rule must not take (`--set shapes`)."""
 
 
-def _pieces(folder: Path, name: str, parts, category: str) -> EverydayObject:
+def export_pieces(folder: Path, name: str, parts, category: str) -> EverydayObject:
     """A generated object of several convex pieces (trimesh meshes), exported into ``folder``."""
     pieces = []
     for k, part in enumerate(parts):
@@ -264,7 +264,7 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
             block.apply_translation([length / 2 + d / 2 - 0.002, 0.0, 0.0])  # overlapping the handle's end by 2 mm
             for part in (mesh, block):
                 part.apply_translation([-(d - 0.002) / 2, 0.0, d / 2])  # centred in x, resting on z = 0
-            out.append(_pieces(folder, name, (mesh, block), category))
+            out.append(export_pieces(folder, name, (mesh, block), category))
             continue
         elif shape == "paddle":  # a handle 3 cm wide along -x, a blade 0.5 cm thick along +x, centred in x
             thick, width, length = sizes
@@ -272,7 +272,7 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
             handle.apply_translation([-0.3 * length, 0.0, thick / 2])
             blade = trimesh.creation.box(extents=(0.6 * length + 0.002, width, 0.005))
             blade.apply_translation([0.2 * length - 0.001, 0.0, 0.0025])
-            out.append(_pieces(folder, name, (handle, blade), category))
+            out.append(export_pieces(folder, name, (handle, blade), category))
             continue
         elif shape == "plate":  # a plate along x and a block on its middle, both resting on the table
             length, width, thick, block, tall = sizes
@@ -280,7 +280,7 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
             plate.apply_translation([0.0, 0.0, thick / 2])
             top = trimesh.creation.box(extents=(block, block, tall))
             top.apply_translation([0.0, 0.0, tall / 2])
-            out.append(_pieces(folder, name, (plate, top), category))
+            out.append(export_pieces(folder, name, (plate, top), category))
             continue
         elif shape == "box":
             mesh = trimesh.creation.box(extents=sizes)

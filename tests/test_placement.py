@@ -16,7 +16,8 @@ from vmgrasp.execution import RealObject, TableEdge, evaluate
 from vmgrasp.execution.objects import object_from_template
 from vmgrasp.execution.world import TABLE_HALF, build_world
 from vmgrasp.poses import Pose
-from vmgrasp.sweeps.placement import TOP_SPHERE, PlacementRules, placement_candidates, top_sphere
+from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial_traced
+from vmgrasp.sweeps.placement import TOP_SPHERE, PlacementRules, PlanSettings, placement_candidates, top_sphere
 
 
 def _export(mesh: trimesh.Trimesh, path) -> str:
@@ -426,9 +427,6 @@ def test_a_square_block_s_top_is_tried_at_more_headings_than_a_ball(tmp_path):
 
 
 def test_every_planner_and_the_pipeline_plan_a_small_ball_with_the_placements_pregrasp(tmp_path):
-    from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial_traced
-    from vmgrasp.sweeps.placement import PlanSettings
-
     ball = trimesh.creation.icosphere(subdivisions=3, radius=0.0225)
     ball.apply_translation((0, 0, 0.0225))
     path = _export(ball, tmp_path / "ball45.stl")

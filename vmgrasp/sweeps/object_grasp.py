@@ -16,11 +16,9 @@ from typing import Any
 from vmgrasp.errors import PlanningError
 from vmgrasp.execution import ExecutionTrace, RealObject, evaluate, evaluate_traced
 from vmgrasp.execution.protocols import ShakeTest, get_protocol
-from vmgrasp.grasps import for_template
 from vmgrasp.objects import EverydayObject, TemplateCandidate, fit_template, load
 from vmgrasp.outcome import Outcome
 from vmgrasp.plan_file import Plan
-from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose
 from vmgrasp.sweeps.placement import Placement, PlacementRules, PlanSettings, place
 
@@ -123,10 +121,7 @@ def prepare(
         return refused("failure", reason), candidate, None, None, real
     real = dataclasses.replace(real, support=placement.support)
     try:
-        grasp = for_template(placement.template.kind).name
-        plan = make_plan(placement.template, overrides=settings.overrides_for(grasp),
-                         pregrasp=placement.pregrasp_with(settings), planner=settings.planner,
-                         variant=settings.variant)  # fmt: skip
+        plan = placement.plan(settings)
     except PlanningError as exc:
         return refused("invalid", f"no plan: {exc}"), candidate, placement, None, real
     return None, candidate, placement, plan, real

@@ -25,11 +25,9 @@ import numpy as np
 from vmgrasp import __version__
 from vmgrasp.errors import PlanningError
 from vmgrasp.execution import Case, RealObject, evaluate_many, get_protocol
-from vmgrasp.grasps import for_template
 from vmgrasp.objects import EverydayObject, load, load_set, names
 from vmgrasp.outcome import Outcome
 from vmgrasp.plan_file import Plan
-from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose, quat_from_axis_angle
 from vmgrasp.sweeps.object_grasp import ObjectGrasp, prepare
 from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
@@ -168,12 +166,9 @@ def run_object_trials(
     assert placement is not None
     # the contact planner's other generated grasps; a variant it cannot plan is a failed grasp
     plans: dict[int, Plan | str] = {variants[0]: plan if plan is not None else done.outcome.reason}  # type: ignore[union-attr]
-    grasp_name = for_template(placement.template.kind).name
     for v in variants[1:]:
         try:
-            plans[v] = make_plan(placement.template, overrides=settings.overrides_for(grasp_name),
-                                 pregrasp=placement.pregrasp_with(settings), planner=settings.planner,
-                                 variant=v)  # fmt: skip
+            plans[v] = placement.plan(settings, variant=v)
         except PlanningError as exc:
             plans[v] = f"no plan: {exc}"
     centre = placement.template.pose.position

@@ -45,7 +45,6 @@ from vmgrasp.execution import ExecutionTrace, MeshShape, RealObject, evaluate, e
 from vmgrasp.execution.protocols import ShakeTest, get_protocol
 from vmgrasp.execution.reach import ReachSettings, reach_collision
 from vmgrasp.execution.world import build_world
-from vmgrasp.grasps import for_template
 from vmgrasp.objects import EverydayObject, TemplateCandidate, fit_template, load
 from vmgrasp.outcome import Outcome
 from vmgrasp.perception.camera import DepthCamera
@@ -55,7 +54,6 @@ from vmgrasp.perception.scene import camera_scene
 from vmgrasp.perception.seen_mass import seen_centre_of_mass
 from vmgrasp.perception.segmentation import Segmentation, SegmentationSettings, segment
 from vmgrasp.plan_file import Plan
-from vmgrasp.planning import plan as make_plan
 from vmgrasp.poses import Pose, quat_from_axis_angle
 from vmgrasp.sweeps.placement import Placement, PlacementRules, PlanSettings, place, top_sphere
 
@@ -382,10 +380,7 @@ def run_trial_traced(
         what = "the object" if s.ground_truth else "what the camera saw"
         return stopped("placement", "invalid", f"placement: no approach clears {what} {short}")
     try:
-        grasp = for_template(placement.template.kind).name
-        plan = make_plan(placement.template, overrides=s.plan.overrides_for(grasp),
-                         pregrasp=placement.pregrasp_with(s.plan), planner=s.plan.planner,
-                         variant=s.plan.variant)  # fmt: skip
+        plan = placement.plan(s.plan)
     except PlanningError as exc:
         lap("plan")
         return stopped("plan", "invalid", f"plan: {exc}")

@@ -77,7 +77,9 @@ from vmgrasp.execution.objects import MeshShape, RealObject, TableEdge
 from vmgrasp.execution.rest import rest_motion
 from vmgrasp.execution.world import build_world
 from vmgrasp.objects import TemplateCandidate, TemplateFit
+from vmgrasp.plan_file import Plan
 from vmgrasp.planning.coupled_model import build_coupled_model
+from vmgrasp.planning.planner import plan as make_plan
 from vmgrasp.planning.planner import resolve_grasp, resolve_params
 from vmgrasp.poses import Pose
 from vmgrasp.templates import Cylinder, FlatBox, Sphere, Template
@@ -267,8 +269,16 @@ class Placement:
     def pregrasp_with(self, settings: PlanSettings) -> dict[str, Any] | None:
         """The pre-grasp changes to plan this placement with: the settings' for its grasp
         type, then the placement's own (None: the registry's pre-grasp)."""
+        return _pregrasp_fields(settings, resolve_grasp(self.template, None).name, self.pregrasp)
+
+    def plan(self, settings: PlanSettings, *, variant: int | None = None) -> Plan:
+        """The plan of this placement's template with ``settings`` (their parameters for its
+        grasp type, :meth:`pregrasp_with`, their planner; ``variant``: the contact
+        baseline's seeded start, default the settings')."""
         grasp = resolve_grasp(self.template, None).name
-        return {**(settings.pregrasp_for(grasp) or {}), **self.pregrasp} or None
+        variant = settings.variant if variant is None else variant
+        return make_plan(self.template, overrides=settings.overrides_for(grasp), pregrasp=self.pregrasp_with(settings),
+                         planner=settings.planner, variant=variant)  # fmt: skip
 
     def to_dict(self) -> dict:
         """JSON-ready."""
@@ -282,6 +292,11 @@ class Placement:
         if self.pregrasp:
             out["pregrasp"] = dict(self.pregrasp)
         return out
+
+
+def _pregrasp_fields(settings: PlanSettings, grasp: str, own: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """``settings``' pre-grasp changes for ``grasp``, then ``own`` over them (None: none)."""
+    return {**(settings.pregrasp_for(grasp) or {}), **(own or {})} or None
 
 
 TOP_SPHERE = "top of a wide cylinder, "
@@ -592,9 +607,9 @@ def _margin(
     the planner refuses the start (the hand inside the template). ``pregrasp``: the
     placement's own pre-grasp changes, over the settings'."""
     entry = resolve_grasp(template, None)
-    fields = {**(settings.pregrasp_for(entry.name) or {}), **(pregrasp or {})} or None
     try:
         params = resolve_params(entry, None, settings.overrides_for(entry.name))
+        fields = _pregrasp_fields(settings, entry.name, pregrasp)
         coupled = build_coupled_model(template, entry, params, entry.pregrasp_from(fields))
     except PlanningError:
         return None
