@@ -79,6 +79,23 @@ def score(
     return table
 
 
+def write_held_table(out: Path, header: list[str], first: str, names: list[str], table: dict[str, list[int]],
+                     what: str) -> None:  # fmt: skip
+    """Write ``header`` and a table of ``table`` (:func:`score`'s) to ``out``: a row per
+    candidate, its successful trials per shape (column ``names``), the shapes held (3 or more
+    of 5; ``what`` names them) and its trials. Shared with the generated-shape searches
+    (tune_clearance.py, tune_standing_box.py, tune_long_box.py)."""
+    lines = [*header, f"| {first} | " + " | ".join(names) + f" | {what} held | trials |",
+             "|---|" + "---:|" * (len(names) + 2)]  # fmt: skip
+    for name, row in table.items():
+        held = sum(n >= 3 for n in row)
+        lines.append(f"| {name} | " + " | ".join(map(str, row)) + f" | {held} of {len(row)} | {sum(row)} of "
+                     f"{5 * len(row)} |")  # fmt: skip
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(out, "\n".join(lines) + "\n")
+    print(f"wrote {out}")
+
+
 def run_balls(
     balls: tuple[float, ...],
     candidates: dict[str, PlacementRules | PlanSettings],

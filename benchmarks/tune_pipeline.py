@@ -63,9 +63,22 @@ STOP32_REPR = ", ball_centre_height=0.0, ball_centre_below=0.08"
 (``_config``), so that its cached trials, run before the fields existed, still count."""
 
 
+STOP33_RULES = {"standing_box_wrap": False, "long_box_ratio": 0.0}
+"""The placement rule's stop-34 choices (a box standing on edge and a long flat box wrapped
+first), off: the candidates compared before them keep their meaning."""
+STOP33_REPR = ", preferred_clearance=0.0, standing_box_wrap=False, long_box_ratio=0.0"
+"""The stop-34 fields' repr where they keep the earlier behaviour (left out of the key as
+``STOP32_REPR`` is)."""
+
+
+def _before_stop34(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-34 choices off."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP33_RULES))
+
+
 def _before_stop33(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the placement rule's stop-33 choice off."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP32_RULES))
+    """``s`` with the placement rule's stop-33 and stop-34 choices off."""
+    return _before_stop34(dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP32_RULES)))
 
 
 def _before_stop32(s: PipelineSettings) -> PipelineSettings:
@@ -194,7 +207,9 @@ CANDIDATES = {
     "a wide can's top as a sphere (adopted at stop 32)": _before_stop33(PipelineSettings()),
     # then (stop 33): a small ball on the table set further out along the fingers (PlacementRules.ball_centre_height,
     # chosen on generated balls: benchmarks/tune_ball_pregrasp.py)
-    "a small ball further out along the fingers (adopted)": PipelineSettings(),
+    "a small ball further out along the fingers (adopted at stop 33)": _before_stop34(PipelineSettings()),
+    # stop 34: a box standing on edge, or lying flat and at least twice as long as wide, taken by its cylinder
+    "a standing box or a long flat box wrapped first (adopted)": PipelineSettings(),
 }
 
 
@@ -303,9 +318,10 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 
 def _config(cand: str) -> str:
-    """A digest of the candidate's settings (their repr, less ``STOP32_REPR``) that keys its
-    cached trials."""
-    return hashlib.sha256(repr(CANDIDATES[cand]).replace(STOP32_REPR, "").encode()).hexdigest()[:16]
+    """A digest of the candidate's settings (their repr, less ``STOP33_REPR`` and
+    ``STOP32_REPR``) that keys its cached trials."""
+    text = repr(CANDIDATES[cand]).replace(STOP33_REPR, "").replace(STOP32_REPR, "")
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def _cached(path: Path) -> dict[tuple[str, str, int], tuple[str, str, int, bool, str, str]]:

@@ -50,7 +50,7 @@ def test_the_default_side_approach_would_start_inside_the_table(tmp_path):
 
 
 def test_a_flat_object_is_taken_at_a_tables_edge_and_lifted(tmp_path):
-    box = trimesh.creation.box(extents=(0.06, 0.12, 0.02))
+    box = trimesh.creation.box(extents=(0.07, 0.12, 0.02))  # under twice as long as wide: pinched, not wrapped
     box.apply_translation((0, 0, 0.01))
     result = vmgrasp.grasp_object(_export(box, tmp_path / "tile.stl"))
     placement = result.placement
@@ -439,3 +439,68 @@ def test_every_planner_and_the_pipeline_plan_a_small_ball_with_the_placements_pr
         assert trial.placement is not None and trial.placement.template.kind == "sphere"
         assert trial.placement.pregrasp == {"centre_height": 0.11}, truth
         assert trace.plan.pregrasp["centre_height"] == 0.11
+
+
+def test_a_box_standing_on_edge_is_wrapped_from_the_side_and_lifted(tmp_path):
+    box = trimesh.creation.box((0.07, 0.035, 0.12))  # standing on its 7 x 3.5 cm end
+    box.apply_translation((0.0, 0.0, 0.06))
+    obj = vmgrasp.objects.load(_export(box, tmp_path / "box.stl"))
+    fit = vmgrasp.fit_template(obj.mesh())
+    assert fit.best.kind == "box" and fit.candidate("cylinder").graspable
+    rules = PlacementRules()
+    assert rules.standing_box_wrap
+    assert [c.kind for c in placement_candidates(fit, Pose(), rules)][:2] == ["cylinder", "box"]
+    result = vmgrasp.grasp_object(obj)
+    placement = result.placement
+    assert result.template.kind == "cylinder" and placement.approach == "side" and placement.clear
+    approach = placement.template.pose.rotation[:, 0]  # the palm on a wide face: across the 3.5 cm
+    assert abs(approach[1]) > 0.99
+    assert placement.template.diameter == pytest.approx(0.035, abs=0.001)
+    assert result.success, result.outcome.reason
+    # the rule off: the box's top edge is pinched from above, and the box stays on the table
+    off = vmgrasp.grasp_object(obj, rules=PlacementRules(standing_box_wrap=False))
+    assert off.template.kind == "box" and off.placement.approach == "top edge"
+    assert not off.success and off.outcome.height_gained < 0.01
+    # lying flat it is no standing box: the pinch at a table's edge stays first
+    lying = trimesh.creation.box((0.10, 0.08, 0.02))
+    lying.apply_translation((0.0, 0.0, 0.01))
+    flat = vmgrasp.fit_template(vmgrasp.objects.load(_export(lying, tmp_path / "flat.stl")).mesh())
+    assert placement_candidates(flat, Pose(), rules)[0].kind == "box"
+
+
+def test_a_preferred_clearance_passes_over_narrow_approaches_and_falls_back_to_the_first_that_clears():
+    obj = vmgrasp.objects.load("ycb_sugar_box")
+    fit, real = vmgrasp.fit_template(obj.mesh()), obj.real_object()
+    first = vmgrasp.place(fit, real)
+    assert first.clear and first.margin < 0.002 and first.tried == 1  # the first heading clears, narrowly
+    wide = vmgrasp.place(fit, real, rules=PlacementRules(preferred_clearance=0.005))
+    assert wide.margin >= 0.005 and wide.tried > 1
+    # none clears by 5 cm: the first that clears at all, as without the preference
+    none = vmgrasp.place(fit, real, rules=PlacementRules(preferred_clearance=0.05))
+    assert (none.approach, none.margin, none.template) == (first.approach, first.margin, first.template)
+    assert none.tried > wide.tried
+
+
+def test_a_long_flat_bar_is_wrapped_as_a_handle_at_a_tables_edge_and_lifted(tmp_path):
+    bar = trimesh.creation.box((0.20, 0.04, 0.01))  # 5 times as long as wide, lying flat
+    bar.apply_translation((0.0, 0.0, 0.005))
+    obj = vmgrasp.objects.load(_export(bar, tmp_path / "bar.stl"))
+    fit = vmgrasp.fit_template(obj.mesh())
+    assert fit.best.kind == "box" and fit.candidate("cylinder").graspable
+    rules = PlacementRules()
+    assert rules.long_box_ratio == 2.0
+    assert [c.kind for c in placement_candidates(fit, Pose(), rules)][:2] == ["cylinder", "box"]
+    result = vmgrasp.grasp_object(obj)
+    placement = result.placement
+    assert result.template.kind == "cylinder" and placement.approach.startswith("table edge, above")
+    assert placement.support is not None and placement.clear
+    assert result.success, result.outcome.reason
+    # the rule off: the end is pinched at the table's edge, and the bar turns out of the pinch
+    off = vmgrasp.grasp_object(obj, rules=PlacementRules(long_box_ratio=0.0))
+    assert off.template.kind == "box" and off.placement.approach == "table edge"
+    assert not off.success and off.outcome.height_gained < 0.09
+    # a flat box under twice as long as wide keeps the pinch first
+    plate = trimesh.creation.box((0.10, 0.08, 0.02))
+    plate.apply_translation((0.0, 0.0, 0.01))
+    short = vmgrasp.fit_template(vmgrasp.objects.load(_export(plate, tmp_path / "plate.stl")).mesh())
+    assert short.best.kind == "box" and placement_candidates(short, Pose(), rules)[0].kind == "box"

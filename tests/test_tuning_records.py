@@ -289,3 +289,64 @@ def test_the_lying_cylinder_search_chooses_today_s_rules_on_generated_cylinders(
     assert fitted.template().diameter == pytest.approx(0.05, abs=0.001)
     assert fitted.template().height == pytest.approx(0.16, abs=0.002)
     assert abs(fitted.template().pose.rotation[1, 2]) == pytest.approx(1.0, abs=1e-3)  # its axis along y
+
+
+def test_the_standing_box_search_chooses_today_s_rule_on_generated_standing_boxes(tmp_path):
+    import dataclasses
+
+    from vmgrasp.objects import fit_template
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_standing_box")
+    chosen = [v for k, v in search.CANDIDATES.items() if k.endswith("(chosen)")]
+    assert len(chosen) == 1 and dataclasses.replace(PlacementRules(), **chosen[0]) == PlacementRules()
+    # the boxes are the script's own meshes, standing on the table at their declared sizes
+    box = search.upright_box(tmp_path, "box", 0.08, 0.04, 0.15)
+    assert box.mesh().bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    assert sorted(box.mesh().extents) == pytest.approx([0.04, 0.08, 0.15], abs=1e-9)
+    fitted = fit_template(box.mesh())
+    assert fitted.best.kind == "box" and fitted.candidate("cylinder").graspable
+    assert abs(fitted.candidate("cylinder").template().pose.rotation[2, 2]) == pytest.approx(1.0, abs=1e-3)
+
+
+def test_the_clearance_search_pins_the_rules_it_was_run_with_and_its_mugs_have_handles(tmp_path):
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_clearance")
+    assert search.CANDIDATES["first that clears (today)"] == PlacementRules().preferred_clearance == 0.0
+    assert search.PINNED == {"standing_box_wrap": False, "long_box_ratio": 0.0}  # run before those rules
+    mug = search.mug(tmp_path, "mug", 0.075, 0.09, 0.03)
+    mesh = mug.mesh()
+    assert len(mug.pieces) == 4 and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    # the body's 7.5 cm and the handle's 3 cm beyond it along +x
+    assert mesh.bounds[1][0] == pytest.approx(0.0375 + 0.03, abs=1e-6)
+    assert mesh.bounds[0][0] == pytest.approx(-0.0375, abs=1e-3)
+
+
+def test_the_long_box_search_chooses_today_s_ratio_on_generated_flat_bars(tmp_path):
+    from vmgrasp.objects import fit_template
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_long_box")
+    chosen = [v for k, v in search.CANDIDATES.items() if k.endswith("(chosen)")]
+    assert chosen == [PlacementRules().long_box_ratio]
+    assert search.CANDIDATES["off: the end pinched first (before)"] == 0.0
+    # the bars are the script's own meshes, lying flat at their declared sizes, at each category's density
+    bar = search.flat_bar(tmp_path, "bar", 0.20, 0.04, 0.01, category="box")
+    assert bar.category == "box" and bar.density == 400.0
+    assert bar.mesh().bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    assert list(bar.mesh().extents) == pytest.approx([0.20, 0.04, 0.01], abs=1e-9)
+    fitted = fit_template(bar.mesh())
+    assert fitted.best.kind == "box" and fitted.best.sizes["length"] == pytest.approx(0.20, abs=1e-3)
+    assert fitted.candidate("cylinder").graspable
+    assert search.flat_bar(tmp_path, "t", 0.1, 0.03, 0.01).category == "tool"
+    assert search.CATEGORIES == ("tool", "box")
+
+
+def test_the_subset_reach_check_finds_what_a_template_order_change_reaches():
+    check = _load_script("subset_reach")
+    # a wide can's top as a sphere (stop 32) reaches the subset's master chef can
+    found = check.reach(check.SEARCH, {"top_sphere": False})
+    assert ("chosen", "ycb_master_chef_can") in found
+    # stop 34's template-order rules reach no subset object, under any candidate
+    assert check.reach(check.SEARCH, {"standing_box_wrap": False, "long_box_ratio": 0.0}) == []

@@ -7,7 +7,14 @@ about its symmetries turns the hand around the object. The rule, the same for ev
 object (no per-object table):
 
 1. **Template kind**: the fit's candidates in their ranking, the first whose sizes the
-   hand can grasp (a box too thick for the pinch falls back to its cylinder, say). An
+   hand can grasp (a box too thick for the pinch falls back to its cylinder, say); a box
+   standing on edge (its normal further than ``upright_angle`` from vertical: a cereal
+   or a sugar box on its end) gives way to the fit's cylinder when that is graspable
+   (``standing_box_wrap``): a person wraps such a box (from the side, across its thin
+   direction, when it stands on its end) rather than pinching its top edge; so does a
+   flat box lying flat at least ``long_box_ratio`` times as long as it is wide (a
+   toothbrush, a wrench, a ruler), wrapped as a handle at a table's edge rather than
+   pinched at its end. An
    upright cylinder too wide for the wrap but within the power sphere's sizes (a 10 cm
    can) takes its place in the ranking as a sphere of its diameter on its top
    (``top_sphere``): a person takes a wide can or jar from above, the fingers spread
@@ -171,6 +178,25 @@ class PlacementRules:
             than this diameter; a larger ball keeps the registry's 8 cm: tilted first
             (``large_sphere``), the fingers reach round it, and a 10-11 cm ball set further
             out slips from their tips (benchmarks/tune_ball_pregrasp.py).
+        preferred_clearance: [m] the first approach whose open hand clears by this much
+            more than the clearances above wins; when none does, the first that clears at
+            all, else the one with the most clearance (0: the first that clears). Meant
+            for the perception error the trials add (the object up to 1 cm and 15 deg off
+            the pose it was planned for); not adopted: on generated shapes 2-8 mm hold
+            157-158 of 195 trials against 159, a later approach with more room often
+            being a worse grasp (benchmarks/tune_clearance.py).
+        long_box_ratio: a flat box lying flat at least this many times as long as it is
+            wide (rule 1) is taken by the fit's cylinder along its length, a handle
+            wrapped at a table's edge as lying cylinders are, before its end is pinched,
+            when that cylinder is graspable (0: never): a long bar pinched at one end, its
+            centre of mass a lever's length from the pinch, slips out during the lift
+            (chosen on generated flat bars: benchmarks/tune_long_box.py).
+        standing_box_wrap: a box standing on edge (rule 1) is taken by the fit's cylinder
+            (along its longest side: on its end, wrapped from the side across its thin
+            direction; on its long side, from above) before its top edge is pinched,
+            when that cylinder is graspable: from above, the lateral pinch lifts
+            few standing boxes thicker than 2.5 cm (chosen on generated standing boxes:
+            benchmarks/tune_standing_box.py).
     """
 
     table_clearance: float = 0.002
@@ -205,6 +231,9 @@ class PlacementRules:
     top_sphere_headings: int = 8
     ball_centre_height: float = 0.11
     ball_centre_below: float = 0.08
+    preferred_clearance: float = 0.0
+    standing_box_wrap: bool = True
+    long_box_ratio: float = 2.0
 
 
 @dataclass(frozen=True)
@@ -339,14 +368,36 @@ def placement_candidates(
 ) -> list[TemplateCandidate]:
     """The candidates :func:`place` tries, in order: the fit's graspable ones in its ranking,
     with an upright cylinder too wide for the wrap replaced by the sphere on its top
-    (:func:`top_sphere`, when ``rules.top_sphere``); only ``kind`` if given."""
+    (:func:`top_sphere`, when ``rules.top_sphere``) and the first cylinder moved ahead of a
+    long flat box lying flat (``rules.long_box_ratio``) or of a box standing on edge
+    (``rules.standing_box_wrap``); only ``kind`` if given."""
     out = []
     for c in fit.candidates:
         if not c.graspable and rules.top_sphere:
             c = top_sphere(c, object_pose, rules) or c
         if c.graspable and (kind is None or c.kind == kind):
             out.append(c)
+    boxes = [k for k, c in enumerate(out) if c.kind == "box" and _wrapped_first(c, object_pose, rules)]
+    wraps = [k for k, c in enumerate(out) if c.kind == "cylinder"]
+    if boxes and wraps and wraps[0] > boxes[0]:  # the fit's cylinder ahead of such a box
+        out.insert(boxes[0], out.pop(wraps[0]))
     return out
+
+
+def _wrapped_first(box: TemplateCandidate, object_pose: Pose, rules: PlacementRules) -> bool:
+    """Whether the fit's cylinder is tried before ``box``: a box standing on edge
+    (``rules.standing_box_wrap``), or lying flat and at least ``rules.long_box_ratio`` times
+    as long as it is wide."""
+    if _standing(box, object_pose, rules):
+        return rules.standing_box_wrap
+    return rules.long_box_ratio > 0 and box.sizes["length"] >= rules.long_box_ratio * box.sizes["width"]
+
+
+def _standing(candidate: TemplateCandidate, object_pose: Pose, rules: PlacementRules) -> bool:
+    """Whether a box candidate stands on edge at ``object_pose``: its normal further than
+    ``upright_angle`` from vertical."""
+    normal = object_pose.rotation @ candidate.pose.rotation[:, 2]
+    return abs(normal @ UP) < np.cos(np.radians(rules.upright_angle))
 
 
 def _frame(x: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -720,6 +771,7 @@ def place(
     elif com is None:
         com = object_com(real)
     best: Placement | None = None
+    first_clear: Placement | None = None
     tried = 0
     rests: dict[TableEdge, bool] = {}
     for candidate in placement_candidates(fit, real.pose, rules, kind):
@@ -741,8 +793,12 @@ def place(
             result = _margin(turned, dataclasses.replace(real, support=support), rules, settings, own)
             if result is None:
                 continue
-            if best is None or result[0] > best.margin:
-                best = Placement(candidate, turned, support, label, result[0], result[1], tried, own)
-            if result[0] >= 0.0:
-                return dataclasses.replace(best, tried=tried)
-    return None if best is None else dataclasses.replace(best, tried=tried)
+            here = Placement(candidate, turned, support, label, result[0], result[1], tried, own)
+            if best is None or here.margin > best.margin:
+                best = here
+            if here.margin >= rules.preferred_clearance:
+                return dataclasses.replace(here, tried=tried)
+            if here.margin >= 0.0 and first_clear is None:
+                first_clear = here
+    chosen = first_clear or best
+    return None if chosen is None else dataclasses.replace(chosen, tried=tried)
