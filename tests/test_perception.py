@@ -476,8 +476,10 @@ def test_pipeline_trial_on_the_ground_truth_skips_perception():
     seen = run_trial("ycb_gelatin_box", seed=2)
     assert trial.pose == seen.pose  # the same scene
     assert trial.stage == "execution" and trial.cloud_points == 0 and trial.fit_errors is None
-    mesh_fit = fit_template(load("ycb_gelatin_box").mesh()).best
-    assert trial.template.kind == mesh_fit.kind and trial.template.sizes == mesh_fit.sizes
+    mesh_fit = fit_template(load("ycb_gelatin_box").mesh())
+    # standing on edge, the box is taken by the fit's cylinder (PlacementRules.standing_box_wrap)
+    assert mesh_fit.best.kind == "box" and trial.template.kind == "cylinder"
+    assert trial.template.sizes == mesh_fit.candidate("cylinder").sizes
     # where no approach clears, the truth's reason names the object, not a camera it did not use
     blocked = run_trial("cdb_binoculars", seed=0, settings=truth)
     assert blocked.stage == "placement" and blocked.outcome.status == "invalid"
@@ -560,7 +562,7 @@ def test_pipeline_command_prints_one_json_object_and_refuses_bad_input(tmp_path)
     out = json.loads(r.stdout)
     for key in ("success", "status", "reason", "template", "fit_errors", "stage"):
         assert key in out
-    assert out["template"]["kind"] == "box"
+    assert out["template"]["kind"] == "cylinder"  # the gelatin box stands on edge: wrapped by its cylinder
     for args, message in ((["no_such_object"], "error: unknown object"), (["ycb_apple", "--yaw", "nan"], "--yaw"),
                           (["ycb_apple", "--template", "cone"], "unknown template kind"),
                           (["ycb_apple", "--png", str(tmp_path / "no" / "x.png")], "error: ")):  # fmt: skip

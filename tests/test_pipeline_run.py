@@ -55,7 +55,7 @@ def test_a_run_writes_one_row_per_trial_and_a_report(first_run):
     assert [r["trial_id"] for r in rows] == ["ycb_apple/0", "ycb_gelatin_box/0"]
     assert tuple(rows[0]) == COLUMNS
     assert {r["seed"] for r in rows} == {"1"} and {r["trial_seed"] for r in rows} == {"1000"}
-    assert [r["template"] for r in rows] == ["sphere", "box"]
+    assert [r["template"] for r in rows] == ["sphere", "cylinder"]  # the gelatin box stands on edge: wrapped
     for r in rows:
         assert r["stage"] in STAGES and r["status"] in ("success", "failure", "invalid", "unstable")
         assert r["success"] == ("1" if r["status"] == "success" else "0")
@@ -71,7 +71,7 @@ def test_a_run_writes_one_row_per_trial_and_a_report(first_run):
     fails = failures_by_stage(result.rows)
     assert list(fails) == list(STAGES) and sum(fails.values()) == 2 - ok
     assert all(f"| {stage} | {n} |" in report for stage, n in fails.items())
-    assert "centre error: median" in report and "| box | thickness | 1 |" in report
+    assert "centre error: median" in report and "| cylinder | diameter | 1 |" in report
     assert (out / "pipeline.png").stat().st_size > 1000
 
 

@@ -133,7 +133,9 @@ def test_a_flat_object_is_pinched_at_its_thick_end_and_sized_there(tmp_path):
     tongue.apply_translation((-0.03, 0.0, 0.003))
     tongue.export(folder / "collision_001.obj")
     obj = vmgrasp.objects.load(folder)
-    placement = vmgrasp.place(vmgrasp.fit_template(obj.mesh()), obj.real_object())
+    # 3.5 times as long as wide, it is wrapped by its cylinder first (long_box_ratio): here the pinch is tested
+    pinch_first = PlacementRules(long_box_ratio=0.0)
+    placement = vmgrasp.place(vmgrasp.fit_template(obj.mesh()), obj.real_object(), rules=pinch_first)
     template = placement.template
     assert placement.approach == "table edge" and template.kind == "box"
     near_end = np.asarray(template.pose.position) - template.pose.rotation[:, 1] * template.length / 2
