@@ -71,9 +71,27 @@ STOP33_REPR = ", preferred_clearance=0.0, standing_box_wrap=False, long_box_rati
 ``STOP32_REPR`` is)."""
 
 
+STOP34_RULES = {"long_box_ratio": 2.0, "long_box_span": 0.0}
+"""The placement rule's long-box fields as stop 34 left them."""
+STOP34_FIT = {"thin_handle": False}
+"""The cloud fit's stop-35 choice (a thin refitted handle planned at the wrap's least
+diameter), off: the candidates compared before it keep their meaning."""
+STOP34_REPR = (", long_box_span=0.0", ", thin_handle=False")
+"""The stop-35 fields' reprs where they keep the earlier behaviour (left out of the key as
+``STOP32_REPR`` is)."""
+
+
+def _before_stop35(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the cloud fit's and the placement rule's stop-35 choices off (the mesh fit's
+    thin handle, vmgrasp.objects.fit.THIN_HANDLE, reaches none of this search's views:
+    benchmarks/subset_reach.py --pipeline)."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP34_RULES),
+                               fit=dataclasses.replace(s.fit, **STOP34_FIT))  # fmt: skip
+
+
 def _before_stop34(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the placement rule's stop-34 choices off."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP33_RULES))
+    """``s`` with the placement rule's stop-34 and stop-35 choices off."""
+    return dataclasses.replace(_before_stop35(s), rules=dataclasses.replace(_before_stop35(s).rules, **STOP33_RULES))
 
 
 def _before_stop33(s: PipelineSettings) -> PipelineSettings:
@@ -209,7 +227,10 @@ CANDIDATES = {
     # chosen on generated balls: benchmarks/tune_ball_pregrasp.py)
     "a small ball further out along the fingers (adopted at stop 33)": _before_stop34(PipelineSettings()),
     # stop 34: a box standing on edge, or lying flat and at least twice as long as wide, taken by its cylinder
-    "a standing box or a long flat box wrapped first (adopted)": PipelineSettings(),
+    "a standing box or a long flat box wrapped first (adopted at stop 34)": _before_stop35(PipelineSettings()),
+    # stop 35: a refitted cylinder thinner than the wrap's least diameter planned at it, as the mesh fit
+    # plans a thin handle (CloudFitSettings.thin_handle)
+    "a thin handle planned at the wrap's least diameter (adopted)": PipelineSettings(),
 }
 
 
@@ -318,9 +339,11 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 
 def _config(cand: str) -> str:
-    """A digest of the candidate's settings (their repr, less ``STOP33_REPR`` and
-    ``STOP32_REPR``) that keys its cached trials."""
-    text = repr(CANDIDATES[cand]).replace(STOP33_REPR, "").replace(STOP32_REPR, "")
+    """A digest of the candidate's settings (their repr, less ``STOP34_REPR``, ``STOP33_REPR``
+    and ``STOP32_REPR``) that keys its cached trials."""
+    text = repr(CANDIDATES[cand])
+    for part in (*STOP34_REPR, STOP33_REPR, STOP32_REPR):
+        text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -219,6 +219,49 @@ def test_a_tapered_handle_straddling_the_wraps_least_diameter_is_held_along_its_
     assert cyl.graspable and cyl.sizes["height"] == pytest.approx(0.14, abs=0.005)
 
 
+def _brush() -> trimesh.Trimesh:
+    """A 13 cm handle 1.1 x 1 cm (thinner than the wrap's 1.5 cm) with a 3.5 cm head 2.2 cm
+    tall at its +x end: a toothbrush, lying on the table."""
+    handle = trimesh.creation.box((0.13, 0.011, 0.010))
+    handle.apply_translation((0.0, 0.0, 0.005))
+    head = trimesh.creation.box((0.035, 0.014, 0.022))
+    head.apply_translation((0.065 - 0.0175, 0.0, 0.011))
+    return trimesh.util.concatenate([handle, head])
+
+
+def test_a_thin_handle_whose_only_thick_part_is_too_short_to_wrap_is_held_along_its_length(monkeypatch):
+    fit = fit_template(_brush())
+    cyl = fit.candidate("cylinder")
+    assert fit.best is cyl and cyl.graspable
+    # planned at the wrap's smallest diameter, along the handle: from its free end (x = -6.5 cm)
+    # to where the head's slices begin to widen it
+    assert cyl.sizes["diameter"] == Cylinder.limits["diameter"][0]
+    assert 0.08 <= cyl.sizes["height"] <= 0.10
+    assert _parallel(cyl.pose.rotation[:, 2], (1.0, 0.0, 0.0)) > 0.999
+    assert cyl.pose.position[0] - cyl.sizes["height"] / 2 == pytest.approx(-0.065, abs=0.003)
+    assert "a thin handle (1" in cyl.reason and "planned at the wrap's smallest diameter" in cyl.reason
+    # without the rule the held part is the 3.5 cm head, too short to wrap, and the brush a flat box
+    monkeypatch.setattr(fitmod, "THIN_HANDLE", 0.0)
+    before = fit_template(_brush())
+    assert not before.candidate("cylinder").graspable
+    assert before.candidate("cylinder").sizes["height"] == pytest.approx(0.035, abs=0.004)
+    assert before.best.kind == "box"
+
+
+def test_a_thin_rod_is_held_at_the_wraps_least_diameter_down_to_the_threshold(monkeypatch):
+    rod = trimesh.creation.cylinder(radius=0.005, height=0.16, sections=32)  # 1 cm, as a pencil
+    cyl = fit_template(rod).candidate("cylinder")
+    assert cyl.graspable and cyl.sizes["diameter"] == 0.015
+    assert cyl.sizes["height"] == pytest.approx(0.16, abs=0.003)
+    # a 3 mm wire is below fitmod.THIN_HANDLE (4 mm): its measured diameter, not graspable
+    wire = fit_template(trimesh.creation.cylinder(radius=0.0015, height=0.16, sections=32)).candidate("cylinder")
+    assert not wire.graspable and close(wire.sizes["diameter"], 0.003)
+    monkeypatch.setattr(fitmod, "THIN_ROD", False)  # rods off: handles only
+    off = fit_template(rod).candidate("cylinder")
+    assert not off.graspable and close(off.sizes["diameter"], 0.010)
+    assert fit_template(_brush()).candidate("cylinder").graspable
+
+
 def test_forced_kind_becomes_best():
     mesh = trimesh.creation.cylinder(radius=0.02, height=0.10, sections=48)
     fit = fit_template(mesh, kind="box")

@@ -132,6 +132,23 @@ def test_a_shipped_object_is_grasped_end_to_end():
     assert result.to_dict()["template"]["kind"] == "cylinder" and result.to_dict()["success"] is True
 
 
+def test_the_toothbrush_is_wrapped_along_its_thin_handle_and_lifted(monkeypatch):
+    """Its handle (1.3 cm) is thinner than the wrap's least 1.5 cm and its only thicker
+    slices are its 3 cm head: the fit holds it along the handle (fit.THIN_HANDLE); without
+    that, it is a flat box pinched at one end, which rises 5.8 cm and slips."""
+    import vmgrasp
+    from vmgrasp.objects import fit
+
+    result = vmgrasp.grasp_object("cdb_toothbrush")
+    assert result.template.kind == "cylinder" and result.template.sizes["diameter"] == 0.015
+    assert result.template.sizes["height"] > 0.1 and "thin handle" in result.template.reason
+    assert result.success, result.outcome.reason
+    monkeypatch.setattr(fit, "THIN_HANDLE", 0.0)
+    pinched = vmgrasp.grasp_object("cdb_toothbrush")
+    assert pinched.template.kind == "box" and pinched.placement.approach == "table edge"
+    assert not pinched.success and "rose 5.8 cm" in pinched.outcome.reason
+
+
 def test_user_meshes_are_grasped_like_shipped_ones(tmp_path):
     """A can-like cylinder as one STL file and as a folder of two stacked pieces."""
     import vmgrasp

@@ -465,6 +465,26 @@ def test_pipeline_trial_end_to_end():
     assert again.yaw == trial.yaw and again.outcome.height_gained == pytest.approx(trial.outcome.height_gained)
 
 
+def test_a_seen_thin_handle_is_planned_at_the_wraps_least_diameter_after_the_refit():
+    import dataclasses
+
+    from vmgrasp.perception.cloud_fit import CloudFitSettings
+    from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial
+    from vmgrasp.sweeps.pipeline_run import trial_seed
+
+    # the toothbrush's handle seen from one side: the mesh fit's thin handle at 1.5 cm, its
+    # refit to the visible points 1.15 cm, thinner than the wrap takes
+    trial = run_trial("cdb_toothbrush", seed=trial_seed(0, 1))
+    assert trial.template.kind == "cylinder" and trial.template.sizes["diameter"] == 0.015
+    assert "a thin handle (11.5 mm) planned at the wrap's smallest diameter" in trial.template.reason
+    assert trial.success, trial.outcome.reason
+    # left at its refit, the cylinder is not graspable: the toothbrush is pinched at an end, and slips
+    off = PipelineSettings(fit=dataclasses.replace(CloudFitSettings(), thin_handle=False))
+    pinched = run_trial("cdb_toothbrush", seed=trial_seed(0, 1), settings=off)
+    assert pinched.template.kind == "box" and pinched.placement.approach == "table edge"
+    assert not pinched.success and "rose 6.0 cm" in pinched.outcome.reason
+
+
 def test_pipeline_trial_on_the_ground_truth_skips_perception():
     import dataclasses
 

@@ -506,3 +506,20 @@ def test_a_long_flat_bar_is_wrapped_as_a_handle_at_a_tables_edge_and_lifted(tmp_
     plate.apply_translation((0.0, 0.0, 0.01))
     short = vmgrasp.fit_template(vmgrasp.objects.load(_export(plate, tmp_path / "plate.stl")).mesh())
     assert short.best.kind == "box" and placement_candidates(short, Pose(), rules)[0].kind == "box"
+
+
+def test_a_pencil_thin_rod_is_wrapped_at_the_wraps_least_diameter_and_lifted(tmp_path, monkeypatch):
+    # 1 cm across, 16 cm long, lying on the table: thinner than the wrap's 1.5 cm template,
+    # which the fit plans for (fit.THIN_ROD); the closure squeezes past it onto the rod
+    from vmgrasp.objects import fit
+
+    rod = trimesh.creation.cylinder(radius=0.005, height=0.16, sections=32)
+    rod.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, (0.0, 1.0, 0.0)))
+    rod.apply_translation((0.0, 0.0, 0.005))
+    path = _export(rod, tmp_path / "pencil.stl")
+    result = vmgrasp.grasp_object(path)
+    assert result.template.kind == "cylinder" and result.template.sizes["diameter"] == 0.015
+    assert result.success, result.outcome.reason
+    monkeypatch.setattr(fit, "THIN_ROD", False)
+    refused = vmgrasp.grasp_object(path)  # no graspable template: the hand is not asked to try
+    assert not refused.success and refused.plan is None

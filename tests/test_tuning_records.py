@@ -255,6 +255,18 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
     assert done == {(cand, "ycb_lemon", 100): (cand, "ycb_lemon", 100, True, "execution", "sphere")}
 
 
+def test_every_pipeline_candidate_keys_the_trials_it_recorded():
+    """A field added to the settings since a candidate ran leaves its key as it was (its
+    earlier value is left out of the key): the committed trials still count."""
+    tp = _load_script("tune_pipeline")
+    with (tp.OUT / "trials.csv").open() as f:
+        recorded = {(r["candidate"], r["config"]) for r in csv.DictReader(f)}
+    names = {name for name, _ in recorded}
+    assert set(tp.CANDIDATES) <= names  # each run
+    missing = [c for c in tp.CANDIDATES if (c, tp._config(c)) not in recorded]
+    assert missing == []
+
+
 def test_the_large_sphere_search_chooses_today_s_threshold_on_generated_balls(tmp_path):
     from vmgrasp.objects import fit_template, load
     from vmgrasp.sweeps.placement import PlacementRules
@@ -343,6 +355,54 @@ def test_the_long_box_search_chooses_today_s_ratio_on_generated_flat_bars(tmp_pa
     assert search.CATEGORIES == ("tool", "box")
 
 
+def test_the_thin_handle_search_chooses_today_s_fit_on_generated_handles(tmp_path):
+    from vmgrasp.objects import fit, fit_template
+
+    search = _load_script("tune_thin_handle")
+    chosen = [v for k, v in search.CANDIDATES.items() if k.endswith("(chosen)")]
+    assert chosen == [(fit.THIN_HANDLE, fit.THIN_ROD)]
+    assert search.CANDIDATES["off: the thick part first (before)"] == (0.0, False)
+    # the handles are the script's own meshes, lying on the table at their declared sizes
+    brush = search.handle(tmp_path, "b", "bar", (0.13, 0.011, 0.010), (0.035, 0.014, 0.022))
+    mesh = brush.mesh()
+    assert len(brush.pieces) == 2 and brush.category == "tool"
+    assert mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    assert list(mesh.extents) == pytest.approx([0.13, 0.014, 0.022], abs=1e-9)
+    rod = search.handle(tmp_path, "r", "rod", (0.16, 0.01), None).mesh()
+    assert list(rod.extents) == pytest.approx([0.16, 0.01, 0.01], abs=2e-4)
+    assert rod.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    # the candidates patch the fit: off, the brush is a flat box; chosen, a cylinder along its handle
+    fits = search.fits_under([brush])
+    assert fits["off: the thick part first (before)"][0][0][0] == "box"
+    assert fits["4 mm, plain rods too (chosen)"][0][0] == ("cylinder", (0.015, pytest.approx(0.09, abs=0.01)))
+    assert fit_template(mesh).best.kind == "cylinder"  # the patch is undone
+
+
+def test_the_long_box_span_search_keeps_today_s_rule_and_its_shapes_are_as_declared(tmp_path):
+    from vmgrasp.objects import fit_template
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_long_box_span")
+    today = PlacementRules()
+    assert search.CANDIDATES["ratio 2, any span (today, kept)"] == (today.long_box_ratio, today.long_box_span)
+    assert today.long_box_span == 0.0  # compared, not adopted
+    dome = search.flat_shape(tmp_path, "dome", *search.SHAPES["dome 11.5 x 6.5 x 4 cm"]).mesh()
+    assert list(dome.extents) == pytest.approx([0.115, 0.065, 0.04], abs=1e-3)
+    assert dome.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    plate = search.flat_shape(tmp_path, "plate", *search.SHAPES["plate 15 x 9 x 1 cm, 6 x 4.5 x 3 cm block"])
+    assert len(plate.pieces) == 2 and list(plate.mesh().extents) == pytest.approx([0.15, 0.09, 0.039], abs=1e-3)
+    # the block is what the fit's cylinder takes: under half the plate's length, so a span of 0.5 refuses it
+    fitted = fit_template(plate.mesh())
+    cyl, box = fitted.candidate("cylinder"), fitted.candidate("box")
+    assert cyl.graspable and cyl.sizes["height"] < 0.5 * box.sizes["length"]
+    from vmgrasp.poses import Pose
+    from vmgrasp.sweeps.placement import placement_candidates
+
+    assert placement_candidates(fitted, Pose(), PlacementRules(long_box_ratio=1.5))[0].kind == "cylinder"
+    spanned = PlacementRules(long_box_ratio=1.5, long_box_span=0.5)
+    assert placement_candidates(fitted, Pose(), spanned)[0].kind == "box"
+
+
 def test_the_subset_reach_check_finds_what_a_template_order_change_reaches():
     check = _load_script("subset_reach")
     # a wide can's top as a sphere (stop 32) reaches the subset's master chef can
@@ -350,3 +410,8 @@ def test_the_subset_reach_check_finds_what_a_template_order_change_reaches():
     assert ("chosen", "ycb_master_chef_can") in found
     # stop 34's template-order rules reach no subset object, under any candidate
     assert check.reach(check.SEARCH, {"standing_box_wrap": False, "long_box_ratio": 0.0}) == []
+    # a change of the fit's constants: none of the subset has a thin handle (stop 35) ...
+    assert check.reach(check.SEARCH, {"fit.THIN_HANDLE": 0.0, "fit.THIN_ROD": False}) == []
+    # ... while a fit that calls far less isotropic objects spheres reaches some
+    found = check.reach(check.SEARCH, {"fit.ISOTROPY_RATIO": 100.0})
+    assert "ycb_potted_meat_can" in {name for _, name in found}

@@ -27,7 +27,9 @@ One fit per kind, each from the part of the object the hand would hold:
   ``RUN_SPREAD`` of each other (a bottle's body, not its neck; a hammer's round handle,
   not its flat head); when that run is thinner than the wrap's smallest cylinder, the
   longest run among the slices at least that thick (a knife's handle, not its longer
-  blade); the template's
+  blade), unless that is too short to be wrapped and the thin run is at least
+  ``THIN_HANDLE`` thick: then the thin run, at the wrap's smallest diameter (a toothbrush's
+  handle, not its 3 cm head); the template's
   diameter is the median of that run's slice diameters, its height the run's length (an
   end that is the object's own end face is placed by the median of the samples just
   inside it, ``FACE_BAND``), and it is centred on the run. The
@@ -132,6 +134,15 @@ RUN_SPREAD = 1.4
 """[-] the cylinder's run: consecutive slices whose diameters, and whose cross-section
 aspects, each stay within this factor of each other (largest over smallest): a gently
 tapered handle or cup still counts, a hammer's flat head does not join its round handle."""
+THIN_HANDLE = 0.004
+"""[m] a run thinner than the wrap's smallest cylinder but at least this thick is still the
+held part, planned at that smallest diameter, when no run at least that thick is long
+enough for the wrap (a toothbrush's handle, whose only thick slices are its 3 cm head);
+0: never. The wrap closes past its template: generated handles and rods 0.7-1.4 cm thick
+are held so (chosen on generated handles, benchmarks/tune_thin_handle.py)."""
+THIN_ROD = True
+"""Whether :data:`THIN_HANDLE` also takes a uniformly thin rod (a pencil), which has no
+slice as thick as the wrap's smallest cylinder at all (benchmarks/tune_thin_handle.py)."""
 SPHERE_DIRECTIONS = 200
 """Directions of a sphere fit's outer silhouette (a Fibonacci lattice)."""
 SHELL_WIDTH = 0.05
@@ -574,15 +585,24 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
         why = "no measurable section"
         return make_candidate("cylinder", sizes, ctx.centre, rot, 0.0, float(res.mean()), 0.0, why, 0.0)
     # the held part is one the hand can hold: when the longest run is thinner than the wrap
-    # closes on (a knife's blade), the longest run of slices at least that thick (its handle)
+    # closes on (a knife's blade), the longest run of slices at least that thick (its handle);
+    # unless that is too short to wrap and the thin run is not too thin (THIN_HANDLE)
     values = np.stack([diam, prof["aspect"]])
     start, stop = _longest_band(values, valid, RUN_SPREAD)
     least = TEMPLATE_KINDS["cylinder"].limits["diameter"][0]
     holdable = valid & (diam >= least)
-    if stop > start and np.median(diam[start:stop]) < least and holdable.any():
-        start, stop = _longest_band(values, holdable, RUN_SPREAD)
     t = prof["thickness"]
-    d = float(np.median(diam[start:stop]))
+    thin = False
+    if stop > start and np.median(diam[start:stop]) < least:
+        held = _longest_band(values, holdable, RUN_SPREAD) if holdable.any() else (0, 0)
+        shortest = TEMPLATE_KINDS["cylinder"].limits["height"][0]
+        thin = (THIN_HANDLE > 0 and np.median(diam[start:stop]) >= THIN_HANDLE
+                and (held[1] - held[0]) * t < shortest <= (stop - start) * t
+                and (holdable.any() or THIN_ROD))  # fmt: skip
+        if not thin and holdable.any():
+            start, stop = held
+    measured = float(np.median(diam[start:stop]))
+    d = least if thin else measured
     # the run's ends: slice boundaries, or the object's own end faces (robust to noise)
     z_lo = _face(z, -length / 2) if start == 0 else -length / 2 + start * t
     z_hi = _face(z, length / 2) if stop == len(diam) else -length / 2 + stop * t
@@ -607,6 +627,8 @@ def _cylinder_along(ctx: _Context, j: int) -> TemplateCandidate:
         f"cross-section aspect {aspect:.2f} ({'round' if flat < 0.5 else 'flat'}, threshold {FLATNESS_RATIO:g}), "
         f"spans {share:.0%} of the length"
     )
+    if thin:
+        why += f", a thin handle ({measured * 1000:.1f} mm) planned at the wrap's smallest diameter"
     sizes = {"diameter": d, "height": h}
     return make_candidate("cylinder", sizes, position, rot, score, residual, coverage, why, shape)
 

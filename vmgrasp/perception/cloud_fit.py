@@ -102,10 +102,12 @@ import numpy as np
 
 from vmgrasp.errors import TemplateError
 from vmgrasp.objects import TemplateCandidate, TemplateFit, fit_template
+from vmgrasp.objects import fit as mesh_fit
 from vmgrasp.objects.fit import make_candidate, rank
 from vmgrasp.perception.height_field import height_field
 from vmgrasp.perception.segmentation import Segmentation, SegmentationError
 from vmgrasp.perception.visible_score import tolerance_for, visible_coverage, visible_score
+from vmgrasp.templates import TEMPLATE_KINDS
 
 FIT_SURFACES = ("hull", "height_field", "both")
 """What a partial cloud's templates are first fitted to (CloudFitSettings.fit_surface)."""
@@ -176,6 +178,10 @@ class CloudFitSettings:
             points (step 2; 0: the bounding box's axis stays).
         lying_axis_elongation: only a lying cylinder whose height is at least this many
             diameters has its axis refitted (a shorter band's principal direction is not its axis).
+        thin_handle: a graspable cylinder whose refit is thinner than the wrap's least
+            diameter but at least the mesh fit's ``THIN_HANDLE`` (vmgrasp.objects.fit) is
+            planned at that least diameter, as the mesh fit plans a thin handle (False: it
+            is left at its refitted diameter, not graspable).
     """
 
     upright_angle: float = 30.0
@@ -203,6 +209,7 @@ class CloudFitSettings:
     visible_tolerance: float = 0.004
     visible_grazing: float = 75.0
     visible_floor: float = 0.005
+    thin_handle: bool = True
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
@@ -452,6 +459,10 @@ def _refined(
         q = np.column_stack([radial - radius, np.abs(along) - half])  # distance to the capped cylinder
         res = (np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0))[np.abs(along) <= half]
         rot = np.column_stack([u, v, axis])
+        least = TEMPLATE_KINDS["cylinder"].limits["diameter"][0]
+        if s.thin_handle and c.graspable and 0 < mesh_fit.THIN_HANDLE <= 2 * radius < least:
+            why += f"; a thin handle ({2000 * radius:.1f} mm) planned at the wrap's smallest diameter"
+            radius = least / 2
         sizes = {"diameter": 2 * radius, "height": c.sizes["height"]}
     else:
         # the hull's box has the noise's extremes in its extents: robust ones from the points and their shadows

@@ -269,6 +269,14 @@ def retreat_direction(placement: Placement, palm: Pose) -> np.ndarray:
     return d / np.linalg.norm(d)
 
 
+def capture(real: RealObject, settings: PipelineSettings, seed: int) -> tuple[DepthCamera, np.ndarray, np.ndarray]:
+    """The trial's camera (aimed at the table's centre), its noisy depth image [m] of
+    ``real`` on the table and the world-frame cloud [m] from it."""
+    camera = dataclasses.replace(settings.camera, target=(*settings.segmentation.centre, 0.0))
+    depth = camera.capture(camera_scene([real]), settings.noise, seed=seed)
+    return camera, depth, camera.points(depth)
+
+
 def place_seen(
     seg: Segmentation, fit: CloudFit, settings: PipelineSettings, *, kind: str | None = None
 ) -> Placement | None:
@@ -332,9 +340,7 @@ def run_trial_traced(
         seconds[stage] = now - clock
         clock = now
 
-    camera = dataclasses.replace(s.camera, target=(*s.segmentation.centre, 0.0))
-    depth = camera.capture(camera_scene([real]), s.noise, seed=seed)
-    cloud = camera.points(depth)
+    camera, depth, cloud = capture(real, s, seed)
     lap("camera")
     seg = fit = placement = plan = None
     candidate = None

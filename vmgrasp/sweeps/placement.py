@@ -191,6 +191,11 @@ class PlacementRules:
             when that cylinder is graspable (0: never): a long bar pinched at one end, its
             centre of mass a lever's length from the pinch, slips out during the lift
             (chosen on generated flat bars: benchmarks/tune_long_box.py).
+        long_box_span: the long-box rule takes only a cylinder at least this share of
+            the box's length long: the object's own length, a handle, not a feature on it
+            (a block on a plate); 0: any. Not adopted: on generated flat shapes every span
+            loses a paddle's handle and plates whose blocks are held when wrapped
+            (benchmarks/tune_long_box_span.py).
         standing_box_wrap: a box standing on edge (rule 1) is taken by the fit's cylinder
             (along its longest side: on its end, wrapped from the side across its thin
             direction; on its long side, from above) before its top edge is pinched,
@@ -234,6 +239,7 @@ class PlacementRules:
     preferred_clearance: float = 0.0
     standing_box_wrap: bool = True
     long_box_ratio: float = 2.0
+    long_box_span: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -377,20 +383,26 @@ def placement_candidates(
             c = top_sphere(c, object_pose, rules) or c
         if c.graspable and (kind is None or c.kind == kind):
             out.append(c)
-    boxes = [k for k, c in enumerate(out) if c.kind == "box" and _wrapped_first(c, object_pose, rules)]
     wraps = [k for k, c in enumerate(out) if c.kind == "cylinder"]
-    if boxes and wraps and wraps[0] > boxes[0]:  # the fit's cylinder ahead of such a box
+    if not wraps:
+        return out
+    boxes = [k for k, c in enumerate(out) if c.kind == "box" and _wrapped_first(c, out[wraps[0]], object_pose, rules)]
+    if boxes and wraps[0] > boxes[0]:  # the fit's cylinder ahead of such a box
         out.insert(boxes[0], out.pop(wraps[0]))
     return out
 
 
-def _wrapped_first(box: TemplateCandidate, object_pose: Pose, rules: PlacementRules) -> bool:
-    """Whether the fit's cylinder is tried before ``box``: a box standing on edge
-    (``rules.standing_box_wrap``), or lying flat and at least ``rules.long_box_ratio`` times
-    as long as it is wide."""
+def _wrapped_first(
+    box: TemplateCandidate, cylinder: TemplateCandidate, object_pose: Pose, rules: PlacementRules
+) -> bool:
+    """Whether the fit's ``cylinder`` is tried before ``box``: a box standing on edge
+    (``rules.standing_box_wrap``), or lying flat, at least ``rules.long_box_ratio`` times as
+    long as it is wide, with the cylinder at least ``rules.long_box_span`` of its length."""
     if _standing(box, object_pose, rules):
         return rules.standing_box_wrap
-    return rules.long_box_ratio > 0 and box.sizes["length"] >= rules.long_box_ratio * box.sizes["width"]
+    length = box.sizes["length"]
+    return (rules.long_box_ratio > 0 and length >= rules.long_box_ratio * box.sizes["width"]
+            and cylinder.sizes["height"] >= rules.long_box_span * length)  # fmt: skip
 
 
 def _standing(candidate: TemplateCandidate, object_pose: Pose, rules: PlacementRules) -> bool:
