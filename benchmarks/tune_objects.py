@@ -47,10 +47,18 @@ def _rules(changes: dict) -> PlacementRules:
                                                      for k, v in changes.items()})  # fmt: skip
 
 
+UNKEYED = (", long_box_span=0.0",)
+"""Placement-rule fields at the value that keeps the behaviour from before they existed
+(stop 35's span, off), left out of the key: the runs made before them still resume."""
+
+
 def config_key(rules: PlacementRules, settings: PlanSettings, protocol: str, seed: int, jitters: int) -> str:
-    """A short hash of everything a candidate's run depends on (but the code itself)."""
+    """A short hash of everything a candidate's run depends on (but the code itself), less
+    ``UNKEYED``."""
     registry = [(e.name, repr(e.pregrasp), repr(e.default_params())) for e in (grasps.get(n) for n in grasps.names())]
     text = repr((rules, dict(settings.pregrasp), dict(settings.overrides), protocol, seed, jitters, registry))
+    for part in UNKEYED:
+        text = text.replace(part, "")
     return hashlib.sha1(text.encode()).hexdigest()[:8]
 
 

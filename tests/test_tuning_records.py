@@ -255,6 +255,28 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
     assert done == {(cand, "ycb_lemon", 100): (cand, "ycb_lemon", 100, True, "execution", "sphere")}
 
 
+def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
+    """stop 34's candidates, run into benchmarks/results/tuning/objects_stop34/, keep their
+    folders' keys after stop 35 added a placement-rule field at its off value."""
+    import tomllib
+
+    from vmgrasp.sweeps.object_run import Jitter
+    from vmgrasp.sweeps.placement import PlanSettings
+
+    search = _load_script("tune_objects")
+    root = Path(__file__).resolve().parents[1]
+    spec = tomllib.loads((root / "benchmarks" / "tuning" / "objects" / "placement.toml").read_text())
+    folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop34").iterdir() if p.is_dir()}
+    assert len(folders) == 4
+    for folder in folders:
+        name = folder.rsplit("-", 1)[0]
+        cand = spec["candidate"][name]
+        settings = PlanSettings(pregrasp=cand.get("pregrasp", {}), overrides=cand.get("params", {}))
+        key = search.config_key(search._rules(cand.get("rules", {})), settings, spec["protocol"], int(spec["seed"]),
+                                Jitter(count=int(spec.get("jitters", 4))).count)  # fmt: skip
+        assert folder == f"{name}-{key}"
+
+
 def test_every_pipeline_candidate_keys_the_trials_it_recorded():
     """A field added to the settings since a candidate ran leaves its key as it was (its
     earlier value is left out of the key): the committed trials still count."""
