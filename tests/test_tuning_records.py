@@ -425,6 +425,19 @@ def test_the_long_box_span_search_keeps_today_s_rule_and_its_shapes_are_as_decla
     assert placement_candidates(fitted, Pose(), spanned)[0].kind == "box"
 
 
+def test_the_wrap_thumb_sync_search_starts_from_today_s_wrap_and_its_shapes_are_as_declared(tmp_path):
+    search = _load_script("tune_wrap_thumb_sync")
+    today = grasps.get("medium_wrap").default_params().thumb_sync
+    assert search.CANDIDATES["0 (the simulation's timing; today's wrap)"] == today == 0.0
+    tool = search.screwdriver(tmp_path, "sd", 0.03, 0.09, 0.007, 0.12)
+    mesh = tool.mesh()
+    assert len(tool.pieces) == 2 and tool.category == "tool" and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    assert list(mesh.extents) == pytest.approx([0.09 + 0.12, 0.03, 0.03], abs=1e-3)
+    box = search.tall_box(tmp_path, "tall", (0.09, 0.045, 0.17), "bottle")
+    assert box.category == "bottle" and box.density == 700.0
+    assert list(box.mesh().extents) == pytest.approx([0.09, 0.045, 0.17], abs=1e-9)
+
+
 def test_the_subset_reach_check_finds_what_a_template_order_change_reaches():
     check = _load_script("subset_reach")
     # a wide can's top as a sphere (stop 32) reaches the subset's master chef can

@@ -1,0 +1,127 @@
+"""Compare the medium wrap's thumb timing on free objects on a table: generated shapes,
+never a reported object.
+
+``Params.thumb_sync`` retimes the thumb's commands so that it arrives with the first of the
+other fingers (vmgrasp.retiming.thumb_synced; 0: the planning simulation's own timing). The
+power sphere has used 1 since stop 28 (benchmarks/tune_thumb_sync.py); the medium wrap uses
+0. On a free object an early thumb or early fingers push it before the other side holds it:
+rendered at stop 35, the sugar box wrapped from the side topples out of the closing hand in
+the pipeline's ground-truth trials from one of its faces (3 of 3), and a screen over the
+shipped set with the wrap's thumb synced gained 14 trials. Each candidate here is the wrap's
+``thumb_sync`` (a ``PlanSettings`` override; the registry is not changed by this script).
+
+The shapes are generated here (TOOLS: a lying screwdriver, a handle and a long thin shaft;
+TALL_BOXES: boxes standing on end at a packaged box's density and at a filled one's, the
+sugar box's 660 kg/m^3 among them; both none the size of a shipped object's fit), with the
+pipeline search's SHAPES and tune_standing_box.py's STANDING boxes as guards; each loaded as
+a user's mesh (friction 1.0) and grasped as in ``vmgrasp objects run``: placed and planned
+once, then executed at the nominal placement and at 4 jittered ones (seed 0); a candidate's
+score is its successful trials, and a shape is held when 3 or more of its 5 succeed.
+
+    python benchmarks/tune_wrap_thumb_sync.py [--workers 2]
+
+writes benchmarks/results/tuning/wrap_thumb_sync/scores.md (about 6 minutes on two cores).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import tempfile
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import trimesh
+from tune_clearance import upright_box  # benchmarks/ is on the path when this file is run as a script
+from tune_large_sphere import score, write_held_table
+from tune_pipeline import export_pieces, shape_objects
+from tune_standing_box import STANDING
+
+import vmgrasp
+from vmgrasp.objects import EverydayObject
+from vmgrasp.sweeps.placement import PlanSettings
+
+TOOLS = {
+    # name: (handle diameter, handle length, shaft diameter, shaft length) [m], lying along x
+    "screwdriver 3 x 9 cm, 0.7 x 12 cm shaft": (0.03, 0.09, 0.007, 0.12),
+    "screwdriver 3.5 x 8 cm, 0.8 x 13 cm shaft": (0.035, 0.08, 0.008, 0.13),
+    "screwdriver 2.8 x 10 cm, 0.6 x 10 cm shaft": (0.028, 0.10, 0.006, 0.10),
+    "screwdriver 3.2 x 8.5 cm, 1 x 15 cm shaft": (0.032, 0.085, 0.01, 0.15),
+    "screwdriver 4 x 10 cm, 0.8 x 16 cm shaft": (0.04, 0.10, 0.008, 0.16),
+    "screwdriver 3 x 7 cm, 0.6 x 8 cm shaft": (0.03, 0.07, 0.006, 0.08),
+}
+"""The generated lying tools."""
+TALL_BOXES = {
+    # name: ((width, depth, height) [m], category: its density)
+    "tall box 9 x 4.5 x 17 cm, packaged": ((0.09, 0.045, 0.17), "box"),
+    "tall box 9 x 4.5 x 17 cm, filled": ((0.09, 0.045, 0.17), "bottle"),
+    "tall box 8 x 4 x 16 cm, filled": ((0.08, 0.04, 0.16), "bottle"),
+    "tall box 10 x 5 x 19 cm, filled": ((0.10, 0.05, 0.19), "bottle"),
+    "tall box 7 x 4 x 15 cm, filled": ((0.07, 0.04, 0.15), "bottle"),
+    "tall box 9 x 5 x 20 cm, can": ((0.09, 0.05, 0.20), "can"),
+}
+"""The generated tall standing boxes (box 400, bottle 700, can 800 kg/m^3)."""
+CANDIDATES = {
+    "0 (the simulation's timing; today's wrap)": 0.0,
+    "0.5": 0.5,
+    "1 (with the first finger, as the power sphere)": 1.0,
+}
+"""Candidate ``thumb_sync`` shares of the medium wrap."""
+OUT = Path(__file__).parent / "results" / "tuning" / "wrap_thumb_sync" / "scores.md"
+
+
+def screwdriver(folder: Path, name: str, d: float, handle: float, shaft_d: float, shaft: float) -> EverydayObject:
+    """A handle ``d`` x ``handle`` [m] and a shaft ``shaft_d`` x ``shaft`` along +x beyond it,
+    lying on the table (the handle's underside at z = 0), overlapping by 4 mm; a tool."""
+    parts = []
+    for diameter, length, x in ((d, handle, -shaft / 2), (shaft_d, shaft + 0.004, handle / 2 - 0.002)):
+        part = trimesh.creation.cylinder(radius=diameter / 2, height=length, sections=32)
+        part.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
+        part.apply_translation((x, 0.0, d / 2))
+        parts.append(part)
+    slug = name.replace(" ", "_").replace(".", "p").replace(",", "")
+    return export_pieces(folder, slug, parts, "tool")
+
+
+def tall_box(folder: Path, name: str, sizes: tuple[float, float, float], category: str) -> EverydayObject:
+    """tune_clearance.py's upright box, of ``category``."""
+    slug = name.replace(" ", "_").replace(".", "p").replace(",", "")
+    return dataclasses.replace(upright_box(folder, slug, *sizes), category=category)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args()
+    cands = {name: PlanSettings(overrides={"medium_wrap": {"thumb_sync": v}}) for name, v in CANDIDATES.items()}
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="vmgrasp-wrap-sync-") as tmp:
+        folder = Path(tmp)
+        objects = [screwdriver(folder, name, *spec) for name, spec in TOOLS.items()]
+        objects += [tall_box(folder, name, *spec) for name, spec in TALL_BOXES.items()]
+        objects += shape_objects(folder)
+        standing = [f"standing box {w * 100:g} x {d * 100:g} x {h * 100:g} cm" for w, d, h in STANDING]
+        objects += [upright_box(folder, name.replace(" ", "_").replace(".", "p"), *s)
+                    for name, s in zip(standing, STANDING, strict=True)]  # fmt: skip
+        names = [*TOOLS, *TALL_BOXES, *(o.name for o in objects[len(TOOLS) + len(TALL_BOXES) : -len(STANDING)]),
+                 *standing]  # fmt: skip
+        table = score(objects, cands, args.workers)
+    wall = time.perf_counter() - start
+    lines = [
+        "# The medium wrap's thumb timing on free objects: generated shapes",
+        "",
+        f"vmgrasp {vmgrasp.__version__}, MuJoCo {mujoco.__version__}; `python benchmarks/tune_wrap_thumb_sync.py "
+        f"--workers {args.workers}`, {wall:.0f} s. Lying screwdrivers and tall standing boxes generated by the "
+        "script, then the pipeline search's SHAPES and tune_standing_box.py's standing boxes as guards; each a "
+        "user's mesh (friction 1.0), placed and planned once and executed at its nominal placement and 4 "
+        "jittered ones (seed 0); successful trials of 5 per shape, and shapes held (3 or more of 5). A candidate "
+        "is the medium wrap's `Params.thumb_sync` (a PlanSettings override).",
+        "",
+    ]
+    write_held_table(OUT, lines, "candidate", names, table, "shapes")
+
+
+if __name__ == "__main__":
+    main()
