@@ -39,7 +39,7 @@ import mujoco
 import trimesh
 from tune_ball_pregrasp import ROUND, round_object  # benchmarks/ is on the path when this file is run as a script
 from tune_large_sphere import score, write_held_table
-from tune_pipeline import export_pieces, shape_objects
+from tune_pipeline import export_pieces, shape_objects, slug
 
 import vmgrasp
 from vmgrasp.objects import EverydayObject
@@ -90,16 +90,14 @@ def mug(folder: Path, name: str, diameter: float, height: float, reach: float) -
     upright = trimesh.creation.box((bar, bar, 0.5 * height + bar))
     upright.apply_translation((r + reach - bar / 2, 0.0, height / 2))
     parts.append(upright)
-    slug = name.replace(" ", "_").replace(".", "p")
-    return export_pieces(folder, slug, parts, "kitchen")
+    return export_pieces(folder, slug(name), parts, "kitchen")
 
 
 def upright_box(folder: Path, name: str, width: float, depth: float, height: float) -> EverydayObject:
     """A box ``width`` x ``depth`` x ``height`` [m] standing on the table, as an OBJ in ``folder``."""
     mesh = trimesh.creation.box((width, depth, height))
     mesh.apply_translation((0.0, 0.0, height / 2))
-    slug = name.replace(" ", "_").replace(".", "p")
-    return export_pieces(folder, slug, [mesh], "box")
+    return export_pieces(folder, slug(name), [mesh], "box")
 
 
 def main() -> None:

@@ -37,7 +37,7 @@ from pathlib import Path
 import mujoco
 import trimesh
 from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path when this file is run as a script
-from tune_pipeline import export_pieces, shape_objects
+from tune_pipeline import export_pieces, shape_objects, slug
 
 import vmgrasp
 from vmgrasp.objects import EverydayObject
@@ -95,8 +95,7 @@ def flat_bar(folder: Path, name: str, length: float, width: float, thickness: fl
     along x), as an OBJ in ``folder``, of ``category`` (its density)."""
     mesh = trimesh.creation.box((length, width, thickness))
     mesh.apply_translation((0.0, 0.0, thickness / 2))
-    slug = name.replace(" ", "_").replace(".", "p")
-    return export_pieces(folder, slug, [mesh], category)
+    return export_pieces(folder, slug(name), [mesh], category)
 
 
 def main() -> None:

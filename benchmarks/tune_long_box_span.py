@@ -35,7 +35,7 @@ import numpy as np
 import trimesh
 from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path when this file is run as a script
 from tune_long_box import BARS, CATEGORIES, GUARDS, flat_bar
-from tune_pipeline import export_pieces, shape_objects
+from tune_pipeline import export_pieces, shape_objects, slug
 
 import vmgrasp
 from vmgrasp.objects import EverydayObject
@@ -71,14 +71,13 @@ OUT = Path(__file__).parent / "results" / "tuning" / "long_box_span" / "scores.m
 
 def flat_shape(folder: Path, name: str, shape: str, sizes: tuple, category: str) -> EverydayObject:
     """One of SHAPES as a mesh in ``folder``: its length along x, resting on z = 0."""
-    slug = name.replace(" ", "_").replace(".", "p").replace(",", "")
     if shape == "plate":
         length, width, thick, (a, b, c) = sizes
         plate = trimesh.creation.box((length, width, thick))
         plate.apply_translation((0.0, 0.0, thick / 2))
         block = trimesh.creation.box((a, b, c))
         block.apply_translation((0.0, 0.0, thick + c / 2 - 0.001))  # on the plate, overlapping it by 1 mm
-        return export_pieces(folder, slug, [plate, block], category)
+        return export_pieces(folder, slug(name), [plate, block], category)
     mesh = trimesh.creation.icosphere(subdivisions=3)
     if shape == "dome":
         length, width, height = sizes
@@ -89,7 +88,7 @@ def flat_shape(folder: Path, name: str, shape: str, sizes: tuple, category: str)
     else:
         mesh.apply_scale(np.asarray(sizes) / 2)
         mesh.apply_translation((0.0, 0.0, sizes[2] / 2))
-    return export_pieces(folder, slug, [mesh], category)
+    return export_pieces(folder, slug(name), [mesh], category)
 
 
 def main() -> None:

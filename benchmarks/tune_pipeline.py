@@ -270,6 +270,12 @@ SHAPES = {
 kinds a sphere rule must not take (`--set shapes`)."""
 
 
+def slug(name: str) -> str:
+    """A generated shape's display name as a file stem and object name ("bar 1.5 x 2 cm" ->
+    "bar_1p5_x_2_cm")."""
+    return name.replace(" ", "_").replace(".", "p").replace(",", "")
+
+
 def export_pieces(folder: Path, name: str, parts, category: str) -> EverydayObject:
     """A generated object of several convex pieces (trimesh meshes), exported into ``folder``."""
     pieces = []

@@ -28,6 +28,7 @@ writes benchmarks/results/tuning/thin_handle/scores.md (about 6 minutes on two c
 from __future__ import annotations
 
 import argparse
+import contextlib
 import tempfile
 import time
 from pathlib import Path
@@ -38,7 +39,7 @@ import numpy as np
 import trimesh
 from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path when this file is run as a script
 from tune_long_box import BARS, CATEGORIES, flat_bar
-from tune_pipeline import export_pieces, shape_objects
+from tune_pipeline import export_pieces, shape_objects, slug
 
 import vmgrasp
 from vmgrasp.objects import EverydayObject, fit
@@ -113,15 +114,22 @@ def handle(folder: Path, name: str, kind: str, sizes: tuple[float, ...],
         block = trimesh.creation.box(head)
         block.apply_translation((length / 2 - head[0] / 2, 0.0, head[2] / 2))
         parts.append(block)
-    slug = name.replace(" ", "_").replace(".", "p").replace(",", "")
-    return export_pieces(folder, slug, parts, "tool")
+    return export_pieces(folder, slug(name), parts, "tool")
+
+
+@contextlib.contextmanager
+def candidate_fit(name: str):
+    """The fit with candidate ``name``'s ``THIN_HANDLE`` and ``THIN_ROD``, for the duration."""
+    thin, rod = CANDIDATES[name]
+    with mock.patch.object(fit, "THIN_HANDLE", thin), mock.patch.object(fit, "THIN_ROD", rod):
+        yield
 
 
 def fits_under(objects: list[EverydayObject]) -> dict[str, list[tuple]]:
-    """Each candidate's best and cylinder candidates (kind, rounded sizes) per object."""
+    """Each candidate's fitted candidates (kind, rounded sizes) per object."""
     out = {}
-    for name, (thin, rod) in CANDIDATES.items():
-        with mock.patch.object(fit, "THIN_HANDLE", thin), mock.patch.object(fit, "THIN_ROD", rod):
+    for name in CANDIDATES:
+        with candidate_fit(name):
             out[name] = [tuple((c.kind, tuple(round(v, 5) for v in c.sizes.values())) for c in
                                fit.fit_template(o.mesh()).candidates) for o in objects]  # fmt: skip
     return out
@@ -143,8 +151,8 @@ def main() -> None:
         objects += changed
         names = list(HANDLES) + [o.name for o in changed]
         table = {}
-        for name, (thin, rod) in CANDIDATES.items():
-            with mock.patch.object(fit, "THIN_HANDLE", thin), mock.patch.object(fit, "THIN_ROD", rod):
+        for name in CANDIDATES:
+            with candidate_fit(name):
                 table.update(score(objects, {name: PlacementRules()}, args.workers))
     wall = time.perf_counter() - start
     lines = [

@@ -36,7 +36,7 @@ import numpy as np
 import trimesh
 from tune_clearance import upright_box  # benchmarks/ is on the path when this file is run as a script
 from tune_large_sphere import score, write_held_table
-from tune_pipeline import export_pieces, shape_objects
+from tune_pipeline import export_pieces, shape_objects, slug
 from tune_standing_box import STANDING
 
 import vmgrasp
@@ -81,14 +81,12 @@ def screwdriver(folder: Path, name: str, d: float, handle: float, shaft_d: float
         part.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
         part.apply_translation((x, 0.0, d / 2))
         parts.append(part)
-    slug = name.replace(" ", "_").replace(".", "p").replace(",", "")
-    return export_pieces(folder, slug, parts, "tool")
+    return export_pieces(folder, slug(name), parts, "tool")
 
 
 def tall_box(folder: Path, name: str, sizes: tuple[float, float, float], category: str) -> EverydayObject:
     """tune_clearance.py's upright box, of ``category``."""
-    slug = name.replace(" ", "_").replace(".", "p").replace(",", "")
-    return dataclasses.replace(upright_box(folder, slug, *sizes), category=category)
+    return dataclasses.replace(upright_box(folder, name, *sizes), category=category)
 
 
 def main() -> None:
@@ -101,12 +99,10 @@ def main() -> None:
         folder = Path(tmp)
         objects = [screwdriver(folder, name, *spec) for name, spec in TOOLS.items()]
         objects += [tall_box(folder, name, *spec) for name, spec in TALL_BOXES.items()]
-        objects += shape_objects(folder)
+        shapes = shape_objects(folder)
         standing = [f"standing box {w * 100:g} x {d * 100:g} x {h * 100:g} cm" for w, d, h in STANDING]
-        objects += [upright_box(folder, name.replace(" ", "_").replace(".", "p"), *s)
-                    for name, s in zip(standing, STANDING, strict=True)]  # fmt: skip
-        names = [*TOOLS, *TALL_BOXES, *(o.name for o in objects[len(TOOLS) + len(TALL_BOXES) : -len(STANDING)]),
-                 *standing]  # fmt: skip
+        objects += shapes + [upright_box(folder, name, *s) for name, s in zip(standing, STANDING, strict=True)]
+        names = [*TOOLS, *TALL_BOXES, *(o.name for o in shapes), *standing]
         table = score(objects, cands, args.workers)
     wall = time.perf_counter() - start
     lines = [
