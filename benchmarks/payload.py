@@ -62,9 +62,11 @@ HELD_OUT = (
     ("medium wrap", "cylinder d = 6 cm", vmgrasp.Cylinder(diameter=0.06)),
     ("power sphere", "sphere d = 6 cm", vmgrasp.Sphere(diameter=0.06)),
     ("power sphere", "sphere d = 8 cm", vmgrasp.Sphere(diameter=0.08)),
+    ("lateral pinch", "box 1.5 x 6 x 10 cm", vmgrasp.FlatBox(thickness=0.015)),
+    ("lateral pinch", "box 2.5 x 6 x 10 cm", vmgrasp.FlatBox(thickness=0.025)),
 )
 """Held-out templates: shaping sizes none of the reported sweeps uses (3 / 5 / 7 cm
-cylinders, 5 / 7 / 9 cm spheres)."""
+cylinders, 5 / 7 / 9 cm spheres, 1 / 2 / 3 cm boxes)."""
 MASSES = (0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0)
 """[kg] the mass ladder."""
 FRICTIONS = (0.5, 0.7, 1.0)

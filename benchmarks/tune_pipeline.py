@@ -81,12 +81,26 @@ STOP34_REPR = (", long_box_span=0.0", ", thin_handle=False")
 ``STOP32_REPR`` is)."""
 
 
+STOP35_PLAN = {"medium_wrap": {"thumb_sync": 0.0}}
+"""The medium wrap's thumb as every plan had it until stop 36 (Params.thumb_sync 0, the
+registry's default then; 1 since): the candidates compared before keep their meaning."""
+STOP35_REPR = ("overrides={'medium_wrap': {'thumb_sync': 0.0}}", "overrides={}")
+"""That override's repr and what it stands in for in the key: the candidates' cached trials,
+run when it was the registry's default, still count."""
+
+
+def _before_stop36(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the medium wrap's stop-36 thumb timing off (its plans' thumb on the planning
+    simulation's timing, as every candidate before stop 36 was run)."""
+    return dataclasses.replace(s, plan=dataclasses.replace(s.plan, overrides={**s.plan.overrides, **STOP35_PLAN}))
+
+
 def _before_stop35(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the cloud fit's and the placement rule's stop-35 choices off (the mesh fit's
-    thin handle, vmgrasp.objects.fit.THIN_HANDLE, reaches none of this search's views:
-    benchmarks/subset_reach.py --pipeline)."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP34_RULES),
-                               fit=dataclasses.replace(s.fit, **STOP34_FIT))  # fmt: skip
+    """``s`` with the cloud fit's and the placement rule's stop-35 choices and the wrap's stop-36
+    thumb timing off (the mesh fit's thin handle, vmgrasp.objects.fit.THIN_HANDLE, reaches none
+    of this search's views: benchmarks/subset_reach.py --pipeline)."""
+    return _before_stop36(dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP34_RULES),
+                                              fit=dataclasses.replace(s.fit, **STOP34_FIT)))  # fmt: skip
 
 
 def _before_stop34(s: PipelineSettings) -> PipelineSettings:
@@ -230,7 +244,10 @@ CANDIDATES = {
     "a standing box or a long flat box wrapped first (adopted at stop 34)": _before_stop35(PipelineSettings()),
     # stop 35: a refitted cylinder thinner than the wrap's least diameter planned at it, as the mesh fit
     # plans a thin handle (CloudFitSettings.thin_handle)
-    "a thin handle planned at the wrap's least diameter (adopted)": PipelineSettings(),
+    "a thin handle planned at the wrap's least diameter (adopted at stop 35)": _before_stop36(PipelineSettings()),
+    # stop 36: the medium wrap's thumb retimed to arrive with the first of the other fingers
+    # (the registry's Params.thumb_sync 1; benchmarks/tune_wrap_thumb_sync.py)
+    "the wrap's thumb arriving with the fingers (adopted)": PipelineSettings(),
 }
 
 
@@ -345,9 +362,10 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 
 def _config(cand: str) -> str:
-    """A digest of the candidate's settings (their repr, less ``STOP34_REPR``, ``STOP33_REPR``
-    and ``STOP32_REPR``) that keys its cached trials."""
+    """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
+    less ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that keys its cached trials."""
     text = repr(CANDIDATES[cand])
+    text = text.replace(*STOP35_REPR)
     for part in (*STOP34_REPR, STOP33_REPR, STOP32_REPR):
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]

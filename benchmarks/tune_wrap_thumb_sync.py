@@ -3,11 +3,12 @@ never a reported object.
 
 ``Params.thumb_sync`` retimes the thumb's commands so that it arrives with the first of the
 other fingers (vmgrasp.retiming.thumb_synced; 0: the planning simulation's own timing). The
-power sphere has used 1 since stop 28 (benchmarks/tune_thumb_sync.py); the medium wrap uses
-0. On a free object an early thumb or early fingers push it before the other side holds it:
-rendered at stop 35, the sugar box wrapped from the side topples out of the closing hand in
-the pipeline's ground-truth trials from one of its faces (3 of 3), and a screen over the
-shipped set with the wrap's thumb synced gained 14 trials. Each candidate here is the wrap's
+power sphere has used 1 since stop 28 (benchmarks/tune_thumb_sync.py); the medium wrap used
+0 until stop 36, which adopted 1 from this search. On a free object an early thumb or early
+fingers push it before the other side holds it: rendered at stop 35, the sugar box wrapped
+from the side topples out of the closing hand in the pipeline's ground-truth trials from one
+of its faces (3 of 3), and a screen over the shipped set with the wrap's thumb synced gained
+14 trials. Each candidate here is the wrap's
 ``thumb_sync`` (a ``PlanSettings`` override; the registry is not changed by this script).
 
 The shapes are generated here (TOOLS: a lying screwdriver, a handle and a long thin shaft;
@@ -64,9 +65,9 @@ TALL_BOXES = {
 }
 """The generated tall standing boxes (box 400, bottle 700, can 800 kg/m^3)."""
 CANDIDATES = {
-    "0 (the simulation's timing; today's wrap)": 0.0,
+    "0 (the simulation's timing; the wrap before stop 36)": 0.0,
     "0.5": 0.5,
-    "1 (with the first finger, as the power sphere)": 1.0,
+    "1 (with the first finger, as the power sphere; chosen at stop 36)": 1.0,
 }
 """Candidate ``thumb_sync`` shares of the medium wrap."""
 OUT = Path(__file__).parent / "results" / "tuning" / "wrap_thumb_sync" / "scores.md"

@@ -189,6 +189,31 @@ def test_a_large_ball_on_a_table_is_held_when_the_thumb_arrives_with_the_fingers
     assert early.outcome.status == "failure" and "rose" in early.outcome.reason
 
 
+def test_a_lying_screwdriver_is_held_when_the_wrap_s_thumb_arrives_with_the_fingers(tmp_path):
+    """A screwdriver (two convex pieces: a 3.5 x 8 cm handle and a 0.8 x 13 cm shaft) lying on the
+    table, wrapped by its handle: with the wrap's thumb retimed to arrive with the other
+    fingers (the medium wrap's thumb_sync 1, stop 36) it is lifted; on the planning
+    simulation's own timing it is not (benchmarks/tune_wrap_thumb_sync.py: 5 of 5 trials
+    against 1 of 5)."""
+    import vmgrasp
+    from vmgrasp.sweeps.placement import PlanSettings
+
+    pieces = []
+    for k, (d, length, x) in enumerate(((0.035, 0.08, -0.13 / 2), (0.008, 0.13 + 0.004, 0.08 / 2 - 0.002))):
+        part = trimesh.creation.cylinder(radius=d / 2, height=length, sections=32)
+        part.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
+        part.apply_translation((x, 0.0, 0.035 / 2))
+        pieces.append(tmp_path / f"screwdriver_{k}.obj")
+        part.export(pieces[-1])
+    path = objects.EverydayObject(name="screwdriver", pieces=tuple(pieces), category="tool", source="generated")
+    synced = vmgrasp.grasp_object(path)
+    assert synced.template.kind == "cylinder" and synced.plan.params.thumb_sync == 1.0
+    assert synced.success, synced.outcome.reason
+    early = vmgrasp.grasp_object(path, settings=PlanSettings(overrides={"medium_wrap": {"thumb_sync": 0.0}}))
+    assert early.template == synced.template and early.plan.params.thumb_sync == 0.0
+    assert not early.success, early.outcome.reason
+
+
 def test_an_object_too_large_for_the_hand_is_judged_not_refused():
     import vmgrasp
 

@@ -195,19 +195,28 @@ def test_the_thumb_sync_leaves_a_plan_whose_thumb_does_not_lead(plan):
         vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"thumb_sync": 1.5})
 
 
-def test_the_planner_syncs_the_power_sphere_s_thumb_with_its_fingers():
-    """On the 7 cm power sphere the simulated thumb arrives about 1.4 s before the fingers;
-    thumb_sync 1 commands it to arrive with the first of them, and nothing else changes."""
-    early = vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"thumb_sync": 0.0})
-    synced = vmgrasp.plan(vmgrasp.Sphere(diameter=0.07), overrides={"thumb_sync": 1.0})
+def _thumb_lead(plan) -> float:
+    """[s] how long before the first of the other fingers the thumb reaches the template."""
+    a = plan.diagnostics.arrival_time
+    th = min(t for s, t in a.items() if s.startswith("rh_att_th") and t is not None)
+    return min(t for s, t in a.items() if not s.startswith("rh_att_th") and t is not None) - th
 
-    def leads(p):
-        a = p.diagnostics.arrival_time
-        th = min(t for s, t in a.items() if s.startswith("rh_att_th") and t is not None)
-        return min(t for s, t in a.items() if not s.startswith("rh_att_th") and t is not None) - th
 
-    assert leads(early) > 1.0
-    assert leads(synced) == pytest.approx(0.0, abs=1e-9)
+@pytest.mark.parametrize(
+    ("template", "lead"),
+    [(vmgrasp.Sphere(diameter=0.07), 1.0), (vmgrasp.Cylinder(diameter=0.05), 0.15)],
+    ids=["power sphere", "medium wrap"],
+)
+def test_the_registry_syncs_the_thumb_with_the_fingers(template, lead):
+    """The simulated thumb reaches the 7 cm power sphere about 1.4 s before the fingers, the
+    5 cm medium wrap 0.17 s before; the registry's thumb_sync 1 (the sphere's since stop 28,
+    the wrap's since stop 36) commands it to arrive with the first of them, and nothing else
+    changes."""
+    early = vmgrasp.plan(template, overrides={"thumb_sync": 0.0})
+    synced = vmgrasp.plan(template)
+    assert synced.params.thumb_sync == 1.0
+    assert _thumb_lead(early) > lead
+    assert _thumb_lead(synced) == pytest.approx(0.0, abs=1e-9)
     np.testing.assert_array_equal(synced.times, early.times)
     np.testing.assert_array_equal(synced.q[-1], early.q[-1])
     fingers = [i for i, n in enumerate(early.joint_names) if not n.startswith("rh_TH")]

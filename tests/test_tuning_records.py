@@ -256,8 +256,8 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
 
 
 def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
-    """stop 34's candidates, run into benchmarks/results/tuning/objects_stop34/, keep their
-    folders' keys after stop 35 added a placement-rule field at its off value."""
+    """stop 36's candidates, run into benchmarks/results/tuning/objects_stop36/, keep their
+    folders' keys (stop 35 added a placement-rule field at its off value, left out of the key)."""
     import tomllib
 
     from vmgrasp.sweeps.object_run import Jitter
@@ -266,8 +266,8 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     search = _load_script("tune_objects")
     root = Path(__file__).resolve().parents[1]
     spec = tomllib.loads((root / "benchmarks" / "tuning" / "objects" / "placement.toml").read_text())
-    folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop34").iterdir() if p.is_dir()}
-    assert len(folders) == 4
+    folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop36").iterdir() if p.is_dir()}
+    assert len(folders) == 3
     for folder in folders:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
@@ -425,10 +425,10 @@ def test_the_long_box_span_search_keeps_today_s_rule_and_its_shapes_are_as_decla
     assert placement_candidates(fitted, Pose(), spanned)[0].kind == "box"
 
 
-def test_the_wrap_thumb_sync_search_starts_from_today_s_wrap_and_its_shapes_are_as_declared(tmp_path):
+def test_the_wrap_thumb_sync_search_chose_today_s_wrap_and_its_shapes_are_as_declared(tmp_path):
     search = _load_script("tune_wrap_thumb_sync")
     today = grasps.get("medium_wrap").default_params().thumb_sync
-    assert search.CANDIDATES["0 (the simulation's timing; today's wrap)"] == today == 0.0
+    assert search.CANDIDATES["1 (with the first finger, as the power sphere; chosen at stop 36)"] == today == 1.0
     tool = search.screwdriver(tmp_path, "sd", 0.03, 0.09, 0.007, 0.12)
     mesh = tool.mesh()
     assert len(tool.pieces) == 2 and tool.category == "tool" and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)

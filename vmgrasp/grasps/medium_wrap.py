@@ -37,7 +37,7 @@ ENTRY = GraspType(
     mechanism="vmgrasp.planning.mechanisms.medium_wrap:MediumWrap",
     pregrasp=MediumWrapPregrasp(),
     paper_params=dict(k_obj=5.0, c_max=5.0, k0=0.05, alpha=1.5, beta=0.5, c0=0.05, c1=0.1, d=0.01),
-    project_params=dict(squeeze=0.03, rest_floor=0.35, k0=0.2, c_joint=4e-5, settle_speed=0.1),
+    project_params=dict(squeeze=0.03, rest_floor=0.35, k0=0.2, c_joint=4e-5, settle_speed=0.1, thumb_sync=1.0),
     project_sources={
         "k0": "closure pace (benchmarks/tuning/medium_wrap_pace.toml, 42 held-out cases): 38/42 held in 5.6 s "
         "mean simulated closure against 37/42 in 15.9 s with the paper's 0.05 N/m and the earlier c_joint 1e-4, "
@@ -51,6 +51,12 @@ ENTRY = GraspType(
         "38/42 (as 25 mm, 0.5, 0.05 did) and 11/20 objects, 46/100 trials against 10/20, 43/100; at friction 0.7 "
         "the held-out 4 / 6 cm wraps hold 1.25 / 1.5 kg against 1.5 / 1.0 kg (benchmarks/payload.py's ladder); "
         "earlier 25 mm (medium_wrap_squeeze.toml), 15 mm, 4 mm only caged",
+        "thumb_sync": "stop 36: the thumb retimed to arrive with the first of the other fingers, as the power "
+        "sphere's since stop 28 (vmgrasp.retiming.thumb_synced): generated lying screwdrivers and tall standing "
+        "boxes with the pipeline search's shapes and the standing boxes as guards (benchmarks/"
+        "tune_wrap_thumb_sync.py) 36 of 47 held, 174 of 235 trials, against 33, 164 on the simulation's timing "
+        "(0.5: 36, 171); the wrap's 42 held-out cases (benchmarks/tuning/medium_wrap_sync*.toml) 38 / 37 under "
+        "lift / shake6 against 37 / 36",
         "rest_floor": "with squeeze (same searches): at 0.5 the floor capped a 7 cm template's squeeze at 22 mm, so "
         "deeper squeezes changed nothing; 0.3 held 2 kg on the 7 cm but 9/20 objects, 42/100 trials; 0.4 lost a "
         "held-out case",
