@@ -100,6 +100,17 @@ def upright_box(folder: Path, name: str, width: float, depth: float, height: flo
     return export_pieces(folder, slug(name), [mesh], "box")
 
 
+def clearance_shapes(folder: Path) -> list[EverydayObject]:
+    """This search's shapes, as meshes in ``folder``: the pipeline search's SHAPES, the ball
+    pre-grasp search's round shapes, MUGS and UPRIGHT_BOXES. Shared with
+    benchmarks/tune_jitter_clearance.py."""
+    objects = shape_objects(folder)
+    objects += [round_object(folder, name, shape, sizes) for name, (shape, sizes) in ROUND.items()]
+    objects += [mug(folder, name, *sizes) for name, sizes in MUGS.items()]
+    objects += [upright_box(folder, name, *sizes) for name, sizes in UPRIGHT_BOXES.items()]
+    return objects
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
@@ -108,11 +119,7 @@ def main() -> None:
              for name, c in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="vmgrasp-clearance-") as tmp:
-        folder = Path(tmp)
-        objects = shape_objects(folder)
-        objects += [round_object(folder, name, shape, sizes) for name, (shape, sizes) in ROUND.items()]
-        objects += [mug(folder, name, *sizes) for name, sizes in MUGS.items()]
-        objects += [upright_box(folder, name, *sizes) for name, sizes in UPRIGHT_BOXES.items()]
+        objects = clearance_shapes(Path(tmp))
         table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start
     names = [o.name for o in objects]

@@ -89,6 +89,11 @@ STOP35_REPR = ("overrides={'medium_wrap': {'thumb_sync': 0.0}}", "overrides={}")
 run when it was the registry's default, still count."""
 
 
+STOP36_REPR = ", jitter_shift=0.0, jitter_yaw=0.0"
+"""The placement rule's stop-36 fields (the jitter clearance, compared and not adopted) where
+they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+
+
 def _before_stop36(s: PipelineSettings) -> PipelineSettings:
     """``s`` with the medium wrap's stop-36 thumb timing off (its plans' thumb on the planning
     simulation's timing, as every candidate before stop 36 was run)."""
@@ -363,10 +368,11 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that keys its cached trials."""
+    less ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that keys its
+    cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    for part in (*STOP34_REPR, STOP33_REPR, STOP32_REPR):
+    for part in (STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR):
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

@@ -523,3 +523,30 @@ def test_a_pencil_thin_rod_is_wrapped_at_the_wraps_least_diameter_and_lifted(tmp
     monkeypatch.setattr(fit, "THIN_ROD", False)
     refused = vmgrasp.grasp_object(path)  # no graspable template: the hand is not asked to try
     assert not refused.success and refused.plan is None
+
+
+def test_the_jitter_clearance_passes_an_approach_the_moved_object_would_start_inside():
+    """The ContactDB game controller's first approach from above clears its open hand at the
+    nominal pose but not with the object 1 cm and 15 deg off (the trials' jitter): with
+    PlacementRules.jitter_shift / jitter_yaw the placement takes the next approach, tilted
+    20 deg, which clears every corner of that error; off (the default) it keeps the first.
+    Where no approach clears the corners (the sugar box, 9 cm across the palm), the first that
+    clears at the nominal pose is kept."""
+    from vmgrasp import objects
+    from vmgrasp.sweeps.placement import _clears_jitter, place
+
+    def placed(name, **rules):
+        obj = objects.load(name)
+        real = obj.real_object(Pose(), friction=1.0)
+        return real, place(objects.fit_template(obj.mesh()), real, rules=PlacementRules(**rules))
+
+    real, today = placed("cdb_game_controller")
+    assert today.approach == "above, tilt 0 deg, shifted 2.5 cm" and today.margin >= 0.0
+    robust_rules = PlacementRules(jitter_shift=0.01, jitter_yaw=15.0)
+    assert not _clears_jitter(today.template, real, today.support, robust_rules, PlanSettings(), {})
+    _, robust = placed("cdb_game_controller", jitter_shift=0.01, jitter_yaw=15.0)
+    assert robust.approach == "above, tilt 20 deg, shifted 2.5 cm" and robust.tried > today.tried
+    assert _clears_jitter(robust.template, real, robust.support, robust_rules, PlanSettings(), {})
+    _, sugar = placed("ycb_sugar_box")
+    _, sugar_robust = placed("ycb_sugar_box", jitter_shift=0.01, jitter_yaw=15.0)
+    assert sugar_robust.approach == sugar.approach and sugar_robust.template == sugar.template

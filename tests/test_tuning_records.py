@@ -267,7 +267,7 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     root = Path(__file__).resolve().parents[1]
     spec = tomllib.loads((root / "benchmarks" / "tuning" / "objects" / "placement.toml").read_text())
     folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop36").iterdir() if p.is_dir()}
-    assert len(folders) == 3
+    assert len(folders) == 4
     for folder in folders:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
@@ -450,3 +450,22 @@ def test_the_subset_reach_check_finds_what_a_template_order_change_reaches():
     # ... while a fit that calls far less isotropic objects spheres reaches some
     found = check.reach(check.SEARCH, {"fit.ISOTROPY_RATIO": 100.0})
     assert "ycb_potted_meat_can" in {name for _, name in found}
+
+
+def test_the_jitter_clearance_search_keeps_today_s_rule_on_the_clearance_search_s_shapes(tmp_path):
+    from vmgrasp.sweeps.object_run import Jitter
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_jitter_clearance")
+    today = PlacementRules()
+    assert search.CANDIDATES["off: the nominal pose alone (today)"] == (today.jitter_shift, today.jitter_yaw) == (0, 0)
+    jitter = Jitter()
+    assert search.CANDIDATES["1 cm, 15 deg (the trials' jitter)"] == (jitter.shift, jitter.yaw) == (0.01, 15.0)
+    shapes = search.clearance_shapes(tmp_path)
+    clearance = _load_script("tune_clearance")
+    assert len(shapes) == 39
+    slug = _load_script("tune_pipeline").slug
+    assert {o.name for o in shapes} >= {slug(n) for n in (*clearance.MUGS, *clearance.UPRIGHT_BOXES)}
+    scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "jitter_clearance"
+              / "scores.md").read_text()  # fmt: skip
+    assert all(o.name in scores for o in shapes)

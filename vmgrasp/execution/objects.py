@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from vmgrasp.errors import TemplateError, UnknownNameError
-from vmgrasp.poses import Pose, parse_axis_angle, quat_from_fixed_axes
+from vmgrasp.poses import Pose, parse_axis_angle, quat_from_axis_angle, quat_from_fixed_axes
 from vmgrasp.templates import Template
 
 
@@ -180,3 +180,13 @@ def object_from_template(
     pose = template.pose.compose(perturbation(offset, rotations))
     shape = type(template)(**{**template.sizes, **sizes}, pose=pose, hand_limits=False)
     return RealObject(shape=shape, density=density, friction=friction)
+
+
+def jittered(real: RealObject, about: Sequence[float], dx: float, dy: float, yaw: float) -> RealObject:
+    """The object shifted by (dx, dy) [m] and turned ``yaw`` [deg] about the vertical
+    through ``about`` (a world point). Its table stays where it is: a table and its edge
+    are large, easily seen planes, the object's pose is what perception gets wrong."""
+    turn = Pose((0.0, 0.0, 0.0), tuple(quat_from_axis_angle((0.0, 0.0, 1.0), np.radians(yaw))))
+    c = np.asarray(about, dtype=float)
+    move = Pose(tuple(c + [dx, dy, 0.0]), turn.quaternion).compose(Pose(tuple(-c), (1.0, 0.0, 0.0, 0.0)))
+    return dataclasses.replace(real, shape=real.shape.with_pose(move.compose(real.pose)))

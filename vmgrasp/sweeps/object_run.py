@@ -24,11 +24,11 @@ import numpy as np
 
 from vmgrasp import __version__
 from vmgrasp.errors import PlanningError
-from vmgrasp.execution import Case, RealObject, evaluate_many, get_protocol
+from vmgrasp.execution import Case, evaluate_many, get_protocol
+from vmgrasp.execution.objects import jittered
 from vmgrasp.objects import EverydayObject, load, load_set, names
 from vmgrasp.outcome import Outcome
 from vmgrasp.plan_file import Plan
-from vmgrasp.poses import Pose, quat_from_axis_angle
 from vmgrasp.sweeps.object_grasp import ObjectGrasp, prepare
 from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
 from vmgrasp.sweeps.table import ResultsTable, SweepLock, check_planner
@@ -72,16 +72,6 @@ class Jitter:
         rng = np.random.default_rng([seed, zlib.crc32(name.encode())])
         draws = rng.uniform(-1.0, 1.0, size=(self.count, 3)) * np.array([self.shift, self.shift, self.yaw])
         return [(0.0, 0.0, 0.0)] + [tuple(float(v) for v in row) for row in draws]
-
-
-def jittered(real: RealObject, about: Sequence[float], dx: float, dy: float, yaw: float) -> RealObject:
-    """The object shifted by (dx, dy) [m] and turned ``yaw`` [deg] about the vertical
-    through ``about`` (a world point). Its table stays where it is: a table and its edge
-    are large, easily seen planes, the object's pose is what perception gets wrong."""
-    turn = Pose((0.0, 0.0, 0.0), tuple(quat_from_axis_angle((0.0, 0.0, 1.0), np.radians(yaw))))
-    c = np.asarray(about, dtype=float)
-    move = Pose(tuple(c + [dx, dy, 0.0]), turn.quaternion).compose(Pose(tuple(-c), (1.0, 0.0, 0.0, 0.0)))
-    return replace(real, shape=real.shape.with_pose(move.compose(real.pose)))
 
 
 @dataclass(frozen=True)

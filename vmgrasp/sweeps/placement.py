@@ -80,7 +80,7 @@ import numpy as np
 
 from vmgrasp.errors import PlanningError, TemplateError
 from vmgrasp.execution.evaluate import start_clearance
-from vmgrasp.execution.objects import MeshShape, RealObject, TableEdge
+from vmgrasp.execution.objects import MeshShape, RealObject, TableEdge, jittered
 from vmgrasp.execution.rest import rest_motion
 from vmgrasp.execution.world import build_world
 from vmgrasp.objects import TemplateCandidate, TemplateFit
@@ -185,6 +185,17 @@ class PlacementRules:
             the pose it was planned for); not adopted: on generated shapes 2-8 mm hold
             157-158 of 195 trials against 159, a later approach with more room often
             being a worse grasp (benchmarks/tune_clearance.py).
+        jitter_shift: [m] with ``jitter_yaw``, the perception error an approach must clear
+            (0, 0: off, the nominal pose alone): the first approach that clears is taken
+            only when its open hand also clears the object moved to every corner of that
+            error (shifted +-jitter_shift along each horizontal axis and turned
+            +-jitter_yaw about the vertical through the template's centre, as the trials
+            jitter it); when none does, the first that clears at the nominal pose. Compared,
+            not adopted: on generated shapes 1 cm and 15 deg hold 162 of 195 trials against
+            165 (an 8 cm mug, taken by a later approach, 5 -> 0 of 5), 0.5 cm and 7.5 deg
+            165 (benchmarks/tune_jitter_clearance.py); on the objects' tuning subset 13 of
+            20, 58 of 100 against 12, 57 (the game controller 2 -> 4 of 5).
+        jitter_yaw: [deg] see ``jitter_shift``.
         long_box_ratio: a flat box lying flat at least this many times as long as it is
             wide (rule 1) is taken by the fit's cylinder along its length, a handle
             wrapped at a table's edge as lying cylinders are, before its end is pinched,
@@ -240,6 +251,8 @@ class PlacementRules:
     standing_box_wrap: bool = True
     long_box_ratio: float = 2.0
     long_box_span: float = 0.0
+    jitter_shift: float = 0.0
+    jitter_yaw: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -686,6 +699,29 @@ def _margin(
     return worst
 
 
+def _clears_jitter(
+    template: Template,
+    real: RealObject,
+    support: TableEdge | None,
+    rules: PlacementRules,
+    settings: PlanSettings,
+    own: Mapping[str, Any],
+) -> bool:
+    """Whether the open hand for ``template`` clears ``real`` (on ``support``) moved to every
+    corner of the rule's perception error (``jitter_shift``, ``jitter_yaw``; True when off)."""
+    if rules.jitter_shift <= 0.0 and rules.jitter_yaw <= 0.0:
+        return True
+    placed = dataclasses.replace(real, support=support)
+    centre = template.pose.position
+    for dx in (-rules.jitter_shift, rules.jitter_shift):
+        for dy in (-rules.jitter_shift, rules.jitter_shift):
+            for yaw in (-rules.jitter_yaw, rules.jitter_yaw):
+                result = _margin(template, jittered(placed, centre, dx, dy, yaw), rules, settings, own)
+                if result is None or result[0] < 0.0:
+                    return False
+    return True
+
+
 REACH = 0.02
 """[m] gaps beyond this are not resolved (they clear every rule)."""
 
@@ -768,8 +804,10 @@ def place(
             points and their shadows, :func:`vmgrasp.perception.cloud_fit.completed_cloud`).
 
     Returns:
-        The first placement that clears, or the one with the largest margin if none
-        does; None when no candidate is graspable.
+        The first placement that clears (with ``rules.jitter_shift`` or ``jitter_yaw``: at
+        every corner of that error too, else the first that clears at the nominal pose),
+        or the one with the largest margin if none does; None when no candidate is
+        graspable.
     """
     rules = rules or PlacementRules()
     settings = settings or PlanSettings()
@@ -808,7 +846,7 @@ def place(
             here = Placement(candidate, turned, support, label, result[0], result[1], tried, own)
             if best is None or here.margin > best.margin:
                 best = here
-            if here.margin >= rules.preferred_clearance:
+            if here.margin >= rules.preferred_clearance and _clears_jitter(turned, real, support, rules, settings, own):
                 return dataclasses.replace(here, tried=tried)
             if here.margin >= 0.0 and first_clear is None:
                 first_clear = here
