@@ -97,7 +97,8 @@ they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
 def _before_stop36(s: PipelineSettings) -> PipelineSettings:
     """``s`` with the medium wrap's stop-36 thumb timing off (its plans' thumb on the planning
     simulation's timing, as every candidate before stop 36 was run)."""
-    return dataclasses.replace(s, plan=dataclasses.replace(s.plan, overrides={**s.plan.overrides, **STOP35_PLAN}))
+    overrides = {grasp: {**s.plan.overrides.get(grasp, {}), **fields} for grasp, fields in STOP35_PLAN.items()}
+    return dataclasses.replace(s, plan=dataclasses.replace(s.plan, overrides={**s.plan.overrides, **overrides}))
 
 
 def _before_stop35(s: PipelineSettings) -> PipelineSettings:

@@ -701,17 +701,16 @@ def _margin(
 
 def _clears_jitter(
     template: Template,
-    real: RealObject,
-    support: TableEdge | None,
+    placed: RealObject,
     rules: PlacementRules,
     settings: PlanSettings,
     own: Mapping[str, Any],
 ) -> bool:
-    """Whether the open hand for ``template`` clears ``real`` (on ``support``) moved to every
-    corner of the rule's perception error (``jitter_shift``, ``jitter_yaw``; True when off)."""
+    """Whether the open hand for ``template`` clears ``placed`` (the object on the placement's
+    support) moved to every corner of the rule's perception error (``jitter_shift``,
+    ``jitter_yaw``; True when off)."""
     if rules.jitter_shift <= 0.0 and rules.jitter_yaw <= 0.0:
         return True
-    placed = dataclasses.replace(real, support=support)
     centre = template.pose.position
     for dx in (-rules.jitter_shift, rules.jitter_shift):
         for dy in (-rules.jitter_shift, rules.jitter_shift):
@@ -840,13 +839,14 @@ def place(
                 if not rests[support]:
                     continue
             tried += 1
-            result = _margin(turned, dataclasses.replace(real, support=support), rules, settings, own)
+            placed = dataclasses.replace(real, support=support)
+            result = _margin(turned, placed, rules, settings, own)
             if result is None:
                 continue
             here = Placement(candidate, turned, support, label, result[0], result[1], tried, own)
             if best is None or here.margin > best.margin:
                 best = here
-            if here.margin >= rules.preferred_clearance and _clears_jitter(turned, real, support, rules, settings, own):
+            if here.margin >= rules.preferred_clearance and _clears_jitter(turned, placed, rules, settings, own):
                 return dataclasses.replace(here, tried=tried)
             if here.margin >= 0.0 and first_clear is None:
                 first_clear = here
