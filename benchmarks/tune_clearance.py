@@ -68,10 +68,12 @@ CANDIDATES = {
     "8 mm preferred": 0.008,
 }
 """Candidate ``PlacementRules.preferred_clearance`` [m]."""
-PINNED = {"standing_box_wrap": False, "long_box_ratio": 0.0}
+PINNED = {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
+          "jitter_thumb": 0.0}
 """Rules pinned to what they were when the search was run (stop 34, before a box standing
 on edge and a long flat box were wrapped first: benchmarks/tune_standing_box.py,
-tune_long_box.py), so that it reruns as recorded."""
+tune_long_box.py; and before stop 37's open thumb turned out: tune_thumb_open.py), so that
+it reruns as recorded."""
 OUT = Path(__file__).parent / "results" / "tuning" / "clearance" / "scores.md"
 
 

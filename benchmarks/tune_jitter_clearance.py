@@ -40,11 +40,15 @@ import vmgrasp
 from vmgrasp.sweeps.placement import PlacementRules
 
 CANDIDATES = {
-    "off: the nominal pose alone (today)": (0.0, 0.0),
+    "off: the nominal pose alone (stop 36)": (0.0, 0.0),
     "0.5 cm, 7.5 deg": (0.005, 7.5),
     "1 cm, 15 deg (the trials' jitter)": (0.01, 15.0),
 }
 """Candidate (``jitter_shift`` [m], ``jitter_yaw`` [deg])."""
+PINNED = {"jitter_search": True, "jitter_thumb": 0.0}
+"""The rule as this search compared it (stop 36): searching past an approach whose open hand
+does not clear every corner, the open thumb as the registry's (stop 37 chose the other way:
+the approach kept and its thumb turned out, benchmarks/tune_thumb_open.py)."""
 OUT = Path(__file__).parent / "results" / "tuning" / "jitter_clearance" / "scores.md"
 
 
@@ -52,7 +56,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = {name: dataclasses.replace(PlacementRules(), jitter_shift=s, jitter_yaw=y)
+    rules = {name: dataclasses.replace(PlacementRules(), jitter_shift=s, jitter_yaw=y, **PINNED)
              for name, (s, y) in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="vmgrasp-jitter-clearance-") as tmp:

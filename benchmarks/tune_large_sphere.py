@@ -58,17 +58,20 @@ def ball(folder: Path, diameter: float) -> Path:
 
 def score(
     objects: list[EverydayObject],
-    candidates: dict[str, PlacementRules | PlanSettings],
+    candidates: dict[str, PlacementRules | PlanSettings | tuple[PlacementRules, PlanSettings]],
     workers: int,
 ) -> dict[str, list[int]]:
     """Each candidate's successful trials per object, as in ``vmgrasp objects run`` (placed
     and planned once, executed at the nominal placement and 4 jittered ones, seed 0, lift);
-    a candidate is placement rules or planning settings (the other at its default);
+    a candidate is placement rules or planning settings (the other at its default) or both;
     progress on stderr. Shared with benchmarks/tune_lying_cylinder.py and tune_thumb_sync.py."""
     table: dict[str, list[int]] = {}
     for name, choice in candidates.items():
-        rules = choice if isinstance(choice, PlacementRules) else None
-        settings = choice if isinstance(choice, PlanSettings) else None
+        if isinstance(choice, tuple):
+            rules, settings = choice
+        else:
+            rules = choice if isinstance(choice, PlacementRules) else None
+            settings = choice if isinstance(choice, PlanSettings) else None
         row = []
         for obj in objects:
             _, trials = run_object_trials(obj, protocol="lift", jitter=Jitter(), seed=0, workers=workers, rules=rules,

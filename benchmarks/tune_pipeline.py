@@ -92,13 +92,28 @@ run when it was the registry's default, still count."""
 STOP36_REPR = ", jitter_shift=0.0, jitter_yaw=0.0"
 """The placement rule's stop-36 fields (the jitter clearance, compared and not adopted) where
 they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+STOP37_REPR = ", jitter_search=True, jitter_thumb=0.0"
+"""The placement rule's stop-37 fields (the jitter search switch and the wider open thumb)
+where they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+
+
+STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
+"""The placement rule's stop-37 choice (the open thumb turned out where the perception error's
+corners need it), off: the candidates compared before it keep their meaning (their repr is
+then ``STOP36_REPR`` and ``STOP37_REPR``, left out of the key)."""
+
+
+def _before_stop37(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-37 open thumb off."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP36_RULES))
 
 
 def _before_stop36(s: PipelineSettings) -> PipelineSettings:
     """``s`` with the medium wrap's stop-36 thumb timing off (its plans' thumb on the planning
-    simulation's timing, as every candidate before stop 36 was run)."""
+    simulation's timing, as every candidate before stop 36 was run) and the stop-37 open thumb."""
     overrides = {grasp: {**s.plan.overrides.get(grasp, {}), **fields} for grasp, fields in STOP35_PLAN.items()}
-    return dataclasses.replace(s, plan=dataclasses.replace(s.plan, overrides={**s.plan.overrides, **overrides}))
+    return _before_stop37(dataclasses.replace(s, plan=dataclasses.replace(s.plan, overrides={**s.plan.overrides,
+                                                                                             **overrides})))
 
 
 def _before_stop35(s: PipelineSettings) -> PipelineSettings:
@@ -253,7 +268,11 @@ CANDIDATES = {
     "a thin handle planned at the wrap's least diameter (adopted at stop 35)": _before_stop36(PipelineSettings()),
     # stop 36: the medium wrap's thumb retimed to arrive with the first of the other fingers
     # (the registry's Params.thumb_sync 1; benchmarks/tune_wrap_thumb_sync.py)
-    "the wrap's thumb arriving with the fingers (adopted)": PipelineSettings(),
+    "the wrap's thumb arriving with the fingers (adopted at stop 36)": _before_stop37(PipelineSettings()),
+    # stop 37: an approach whose open hand does not clear the seen object moved to every corner of a 1 cm,
+    # 15 deg error takes the open thumb turned 0.3 rad further out (PlacementRules.jitter_thumb;
+    # benchmarks/tune_thumb_open.py)
+    "the open thumb turned out where the error's corners need it (adopted)": PipelineSettings(),
 }
 
 
@@ -369,11 +388,11 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that keys its
+    less ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that keys its
     cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    for part in (STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR):
+    for part in (STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR):
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

@@ -176,16 +176,20 @@ def test_a_large_ball_on_a_table_is_held_when_the_thumb_arrives_with_the_fingers
     simulation's own timing the thumb reaches it about 1.4 s before them and it stays on the
     table (measured, stop 28: benchmarks/tune_thumb_sync.py, 5 of 5 trials against 0 of 5)."""
     import vmgrasp
-    from vmgrasp.sweeps.placement import PlanSettings
+    from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
 
     ball = trimesh.creation.icosphere(subdivisions=3, radius=0.05)
     ball.apply_translation((0, 0, 0.05))
     path = tmp_path / "ball.stl"
     ball.export(path)
-    synced = vmgrasp.grasp_object(path)
+    # the registry's open thumb (the stop-37 rule, which turns it out here for the perception
+    # error, off: a thumb that starts further out also reaches the ball later)
+    rules = PlacementRules(jitter_shift=0.0, jitter_yaw=0.0, jitter_thumb=0.0)
+    synced = vmgrasp.grasp_object(path, rules=rules)
     assert synced.template.kind == "sphere" and synced.plan.params.thumb_sync == 1.0
     assert synced.success, synced.outcome.reason
-    early = vmgrasp.grasp_object(path, settings=PlanSettings(overrides={"power_sphere": {"thumb_sync": 0.0}}))
+    early = vmgrasp.grasp_object(path, rules=rules,
+                                 settings=PlanSettings(overrides={"power_sphere": {"thumb_sync": 0.0}}))
     assert early.outcome.status == "failure" and "rose" in early.outcome.reason
 
 

@@ -288,7 +288,9 @@ def test_a_large_ball_is_approached_tilted_first_and_lifted(tmp_path):
     # the palm 30 deg from facing straight down
     approach = result.placement.template.pose.rotation[:, 0]
     assert math.degrees(math.acos(-approach[2])) == pytest.approx(30.0, abs=0.5)
-    assert result.placement.pregrasp == {}  # 9 cm: at least ball_centre_below, the registry's pre-grasp
+    # 9 cm: at least ball_centre_below, the registry's centre height (its open thumb may be turned out
+    # for the perception error: PlacementRules.jitter_thumb)
+    assert set(result.placement.pregrasp) <= {"open_posture"}
     assert result.success, result.outcome.reason
 
 
@@ -408,7 +410,9 @@ def test_the_shipped_master_chef_can_is_lifted_from_above_by_its_top():
     assert result.placement.approach.startswith(TOP_SPHERE + "above") and result.placement.clear
     approach = result.placement.template.pose.rotation[:, 0]
     assert approach[2] < -math.cos(math.radians(50))  # the palm above the can
-    assert result.placement.pregrasp == {}  # a sphere on a top keeps the registry's pre-grasp
+    # a sphere on a top keeps the registry's centre height; its open thumb turned out for the
+    # perception error (PlacementRules.jitter_thumb: 0.3 rad, THJ5 -0.4 -> -0.7)
+    assert result.placement.pregrasp == {"open_posture": {"rh_THJ4": 1.15, "rh_THJ5": -0.7}}
     assert result.success, result.outcome.reason
     assert result.outcome.height_gained >= 0.08
 
@@ -473,12 +477,14 @@ def test_a_box_standing_on_edge_is_wrapped_from_the_side_and_lifted(tmp_path):
 def test_a_preferred_clearance_passes_over_narrow_approaches_and_falls_back_to_the_first_that_clears():
     obj = vmgrasp.objects.load("ycb_sugar_box")
     fit, real = vmgrasp.fit_template(obj.mesh()), obj.real_object()
-    first = vmgrasp.place(fit, real)
+    # the nominal pose alone (the stop-37 open thumb, which turns this box's thumb out, off)
+    nominal = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_thumb": 0.0}
+    first = vmgrasp.place(fit, real, rules=PlacementRules(**nominal))
     assert first.clear and first.margin < 0.002 and first.tried == 1  # the first heading clears, narrowly
-    wide = vmgrasp.place(fit, real, rules=PlacementRules(preferred_clearance=0.005))
+    wide = vmgrasp.place(fit, real, rules=PlacementRules(preferred_clearance=0.005, **nominal))
     assert wide.margin >= 0.005 and wide.tried > 1
     # none clears by 5 cm: the first that clears at all, as without the preference
-    none = vmgrasp.place(fit, real, rules=PlacementRules(preferred_clearance=0.05))
+    none = vmgrasp.place(fit, real, rules=PlacementRules(preferred_clearance=0.05, **nominal))
     assert (none.approach, none.margin, none.template) == (first.approach, first.margin, first.template)
     assert none.tried > wide.tried
 
@@ -528,8 +534,9 @@ def test_a_pencil_thin_rod_is_wrapped_at_the_wraps_least_diameter_and_lifted(tmp
 def test_the_jitter_clearance_passes_an_approach_the_moved_object_would_start_inside():
     """The ContactDB game controller's first approach from above clears its open hand at the
     nominal pose but not with the object 1 cm and 15 deg off (the trials' jitter): with
-    PlacementRules.jitter_shift / jitter_yaw the placement takes the next approach, tilted
-    20 deg, which clears every corner of that error; off (the default) it keeps the first.
+    PlacementRules.jitter_shift / jitter_yaw and jitter_search (the registry's thumb) the
+    placement takes the next approach, tilted 20 deg, which clears every corner of that
+    error; with the error off it keeps the first.
     Where no approach clears the corners (the sugar box, 9 cm across the palm), the first that
     clears at the nominal pose is kept."""
     from dataclasses import replace
@@ -540,6 +547,7 @@ def test_the_jitter_clearance_passes_an_approach_the_moved_object_would_start_in
     def placed(name, **rules):
         obj = objects.load(name)
         real = obj.real_object(Pose(), friction=1.0)
+        rules = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0, **rules}
         return real, place(objects.fit_template(obj.mesh()), real, rules=PlacementRules(**rules))
 
     real, today = placed("cdb_game_controller")
@@ -548,7 +556,55 @@ def test_the_jitter_clearance_passes_an_approach_the_moved_object_would_start_in
     assert not _clears_jitter(today.template, replace(real, support=today.support), robust_rules, PlanSettings(), {})
     _, robust = placed("cdb_game_controller", jitter_shift=0.01, jitter_yaw=15.0)
     assert robust.approach == "above, tilt 20 deg, shifted 2.5 cm" and robust.tried > today.tried
+    assert robust.pregrasp == {}
     assert _clears_jitter(robust.template, replace(real, support=robust.support), robust_rules, PlanSettings(), {})
     _, sugar = placed("ycb_sugar_box")
     _, sugar_robust = placed("ycb_sugar_box", jitter_shift=0.01, jitter_yaw=15.0)
     assert sugar_robust.approach == sugar.approach and sugar_robust.template == sugar.template
+
+
+def test_the_jitter_thumb_turns_the_open_thumb_out_where_the_moved_object_would_start_inside():
+    """PlacementRules.jitter_thumb: the ContactDB game controller's first approach (from above,
+    the registry's wrap thumb at THJ5 -0.7 rad) clears its open hand at the nominal pose but
+    not with the object 1 cm and 15 deg off; with the rule the approach is kept and its open
+    thumb turned 0.3 rad further out (THJ5 -1.0, the thumb's other joints as the registry's):
+    at the worst corner of that error the open hand is 12 mm inside the object with the
+    registry's thumb and 1 mm clear of it with the wider one (within the rule's 3 mm object
+    clearance, so the margin is -2 mm). A jittered trial that starts with the thumb 7.5 mm
+    inside the object without it starts clear and is lifted with it. The chips can,
+    whose open hand clears every corner, keeps the registry's thumb; and with the error
+    off the rule does nothing."""
+    from dataclasses import replace
+
+    from vmgrasp import objects
+    from vmgrasp.execution import Case, evaluate_many
+    from vmgrasp.execution.objects import jittered
+    from vmgrasp.sweeps.object_run import Jitter
+    from vmgrasp.sweeps.placement import _worst_jitter_margin, place
+
+    error = {"jitter_shift": 0.01, "jitter_yaw": 15.0, "jitter_search": False}
+    before = PlacementRules(**error, jitter_thumb=0.0)
+    rule = PlacementRules(**error, jitter_thumb=0.3)
+
+    def placed(name, rules):
+        obj = objects.load(name)
+        real = obj.real_object(Pose(), friction=1.0)
+        return real, place(objects.fit_template(obj.mesh()), real, rules=rules)
+
+    real, plain = placed("cdb_game_controller", before)
+    _, wide = placed("cdb_game_controller", rule)
+    assert plain.approach == wide.approach == "above, tilt 0 deg, shifted 2.5 cm"
+    assert plain.template == wide.template and plain.pregrasp == {}
+    assert wide.pregrasp == {"open_posture": {"rh_THJ5": -1.0, "rh_THJ4": 1.15, "rh_THJ2": -0.5, "rh_THJ1": -0.26}}
+    support = replace(real, support=wide.support)
+    plain_worst = _worst_jitter_margin(plain.template, support, rule, PlanSettings(), {})
+    wide_worst = _worst_jitter_margin(wide.template, support, rule, PlanSettings(), wide.pregrasp)
+    assert plain_worst < -0.01 < -rule.object_clearance < wide_worst < 0.0
+    offset = Jitter().offsets("cdb_game_controller", 0)[2]
+    moved = jittered(real, wide.template.pose.position, *offset)
+    outcomes = evaluate_many([Case(plain.plan(PlanSettings()), moved), Case(wide.plan(PlanSettings()), moved)])
+    assert outcomes[0].status == "invalid" and "starts inside: rh_thmiddle" in outcomes[0].reason
+    assert outcomes[1].success, outcomes[1].reason
+    assert placed("ycb_chips_can", rule)[1].pregrasp == {}
+    _, off = placed("cdb_game_controller", PlacementRules(jitter_shift=0.0, jitter_yaw=0.0, jitter_thumb=0.3))
+    assert off.pregrasp == {} and off.template == plain.template

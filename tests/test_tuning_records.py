@@ -256,8 +256,9 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
 
 
 def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
-    """stop 36's candidates, run into benchmarks/results/tuning/objects_stop36/, keep their
-    folders' keys (stop 35 added a placement-rule field at its off value, left out of the key)."""
+    """stop 37's candidates, run into benchmarks/results/tuning/objects_stop37/, keep their
+    folders' keys (the candidates run before the stop's default changed pin the earlier rule,
+    whose off values are left out of the key)."""
     import tomllib
 
     from vmgrasp.sweeps.object_run import Jitter
@@ -266,8 +267,8 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     search = _load_script("tune_objects")
     root = Path(__file__).resolve().parents[1]
     spec = tomllib.loads((root / "benchmarks" / "tuning" / "objects" / "placement.toml").read_text())
-    folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop36").iterdir() if p.is_dir()}
-    assert len(folders) == 4
+    folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop37").iterdir() if p.is_dir()}
+    assert len(folders) == 9 and any(f.startswith("chosen-") for f in folders)
     for folder in folders:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
@@ -348,7 +349,9 @@ def test_the_clearance_search_pins_the_rules_it_was_run_with_and_its_mugs_have_h
 
     search = _load_script("tune_clearance")
     assert search.CANDIDATES["first that clears (today)"] == PlacementRules().preferred_clearance == 0.0
-    assert search.PINNED == {"standing_box_wrap": False, "long_box_ratio": 0.0}  # run before those rules
+    # run before those rules (stop 34's wrapped boxes, stop 37's open thumb)
+    assert search.PINNED == {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
+                             "jitter_thumb": 0.0}
     mug = search.mug(tmp_path, "mug", 0.075, 0.09, 0.03)
     mesh = mug.mesh()
     assert len(mug.pieces) == 4 and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
@@ -457,8 +460,11 @@ def test_the_jitter_clearance_search_keeps_today_s_rule_on_the_clearance_search_
     from vmgrasp.sweeps.placement import PlacementRules
 
     search = _load_script("tune_jitter_clearance")
+    # the search as it ran at stop 36: searching past, the registry's thumb; the stop-37 default does neither
+    assert search.PINNED == {"jitter_search": True, "jitter_thumb": 0.0}
     today = PlacementRules()
-    assert search.CANDIDATES["off: the nominal pose alone (today)"] == (today.jitter_shift, today.jitter_yaw) == (0, 0)
+    assert not today.jitter_search and today.jitter_thumb > 0
+    assert search.CANDIDATES["off: the nominal pose alone (stop 36)"] == (0, 0)
     jitter = Jitter()
     assert search.CANDIDATES["1 cm, 15 deg (the trials' jitter)"] == (jitter.shift, jitter.yaw) == (0.01, 15.0)
     shapes = search.clearance_shapes(tmp_path)
@@ -469,3 +475,25 @@ def test_the_jitter_clearance_search_keeps_today_s_rule_on_the_clearance_search_
     scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "jitter_clearance"
               / "scores.md").read_text()  # fmt: skip
     assert all(o.name in scores for o in shapes)
+
+
+def test_the_thumb_open_search_chose_today_s_rule_and_its_before_is_the_rule_before():
+    """benchmarks/tune_thumb_open.py: its adopted candidate is today's placement rule (the
+    trials' error as the corners, the approach chosen at the nominal pose, the thumb 0.3 rad
+    further out where they need it); its "before" turns every part of that off; its
+    scores are committed for every candidate."""
+    from vmgrasp.sweeps.object_run import Jitter
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_thumb_open")
+    today = PlacementRules()
+    assert search.CANDIDATES["0.3 rad further out where the corners need it (adopted)"] == today
+    assert (today.jitter_shift, today.jitter_yaw) == (Jitter().shift, Jitter().yaw)
+    assert (today.jitter_search, today.jitter_thumb) == (False, 0.3)
+    before = search.CANDIDATES["the registry's (wrap THJ5 -0.7, sphere -0.4; before stop 37)"]
+    assert (before.jitter_shift, before.jitter_yaw, before.jitter_thumb) == (0, 0, 0)
+    wrap = grasps.get("medium_wrap").pregrasp.open_posture
+    assert {k: v for k, v in wrap.items() if k != "rh_THJ5"} == search.WRAP and wrap["rh_THJ5"] == -0.7
+    scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "thumb_open"
+              / "scores.md").read_text()  # fmt: skip
+    assert all(f"| {name} |" in scores for name in search.CANDIDATES)

@@ -59,7 +59,10 @@ object (no per-object table):
    beyond the edge would fall before any hand arrived.
 
    When no approach clears, the one with the most clearance is kept, and the judge says
-   why it is invalid.
+   why it is invalid. The approach that wins is also checked against the perception error
+   (the object ``jitter_shift`` and ``jitter_yaw`` off the pose it was planned for): where
+   its open hand would start inside the moved object, the open thumb is turned
+   ``jitter_thumb`` further out when that leaves it more room.
 
 The real setup this describes: the object on a table, a flat or lying object pushed to
 the table's edge first (a person slides a phone to the edge to pick it up), the arm free
@@ -83,6 +86,7 @@ from vmgrasp.execution.evaluate import start_clearance
 from vmgrasp.execution.objects import MeshShape, RealObject, TableEdge, jittered
 from vmgrasp.execution.rest import rest_motion
 from vmgrasp.execution.world import build_world
+from vmgrasp.hand import load_hand_spec
 from vmgrasp.objects import TemplateCandidate, TemplateFit
 from vmgrasp.plan_file import Plan
 from vmgrasp.planning.coupled_model import build_coupled_model
@@ -185,17 +189,36 @@ class PlacementRules:
             the pose it was planned for); not adopted: on generated shapes 2-8 mm hold
             157-158 of 195 trials against 159, a later approach with more room often
             being a worse grasp (benchmarks/tune_clearance.py).
-        jitter_shift: [m] with ``jitter_yaw``, the perception error an approach must clear
-            (0, 0: off, the nominal pose alone): the first approach that clears is taken
-            only when its open hand also clears the object moved to every corner of that
-            error (shifted +-jitter_shift along each horizontal axis and turned
-            +-jitter_yaw about the vertical through the template's centre, as the trials
-            jitter it); when none does, the first that clears at the nominal pose. Compared,
-            not adopted: on generated shapes 1 cm and 15 deg hold 162 of 195 trials against
-            165 (an 8 cm mug, taken by a later approach, 5 -> 0 of 5), 0.5 cm and 7.5 deg
-            165 (benchmarks/tune_jitter_clearance.py); on the objects' tuning subset 13 of
-            20, 58 of 100 against 12, 57 (the game controller 2 -> 4 of 5).
+        jitter_shift: [m] with ``jitter_yaw``, the perception error the open hand is
+            checked against (0, 0: the nominal pose alone): the object moved to every
+            corner of that error (shifted +-jitter_shift along each horizontal axis and
+            turned +-jitter_yaw about the vertical through the template's centre, as the
+            trials of ``vmgrasp objects run`` jitter it: 1 cm, 15 deg). What a first
+            approach that clears at the nominal pose but not at every corner does is
+            ``jitter_thumb`` and ``jitter_search``.
         jitter_yaw: [deg] see ``jitter_shift``.
+        jitter_search: search past such an approach for one whose open hand clears every
+            corner; when none does, the first that clears at the nominal pose is taken.
+            Compared at stop 36, not adopted (False: the approach is chosen at the nominal
+            pose): on generated shapes 1 cm and 15 deg hold 162 of 195 trials against 165
+            (an 8 cm mug, taken by a later approach, 5 -> 0 of 5), 0.5 cm and 7.5 deg 165
+            (benchmarks/tune_jitter_clearance.py); on the objects' tuning subset 13 of 20,
+            58 of 100 against 12, 57 (the game controller 2 -> 4 of 5).
+        jitter_thumb: [rad] such an approach is also tried with the open thumb's base
+            rotation (``open_posture``'s ``rh_THJ5``) this much further towards its lower
+            limit (0: off), which swings the open thumb of the wrap and the sphere away
+            from the fingers; the approach takes that thumb (the placement's own
+            ``pregrasp``) when its open hand still clears at the nominal pose and leaves
+            more room at the worst corner. The thumb is what the open hand starts inside
+            most often in the trials (the wrap's -0.7 rad and the sphere's -0.4 leave it
+            close to a box's corners and a controller's grips), and since the thumb arrives
+            with the first finger (``Params.thumb_sync``) a thumb that starts further out
+            does not lead the fingers by more. A grasp type whose open posture does not
+            set ``rh_THJ5`` (the lateral pinch) keeps its thumb. Chosen at stop 37 on
+            generated shapes (benchmarks/tune_thumb_open.py: 0.3 rad 173 of 195 trials
+            against 165, 0.2 rad 169; 0.3 rad against half the error 171; the wrap's
+            thumb at -1.0 everywhere 166) and on the objects' tuning subset (13 of 20, 63
+            of 100 against 12, 57).
         long_box_ratio: a flat box lying flat at least this many times as long as it is
             wide (rule 1) is taken by the fit's cylinder along its length, a handle
             wrapped at a table's edge as lying cylinders are, before its end is pinched,
@@ -251,8 +274,10 @@ class PlacementRules:
     standing_box_wrap: bool = True
     long_box_ratio: float = 2.0
     long_box_span: float = 0.0
-    jitter_shift: float = 0.0
-    jitter_yaw: float = 0.0
+    jitter_shift: float = 0.01
+    jitter_yaw: float = 15.0
+    jitter_search: bool = False
+    jitter_thumb: float = 0.3
 
 
 @dataclass(frozen=True)
@@ -699,6 +724,29 @@ def _margin(
     return worst
 
 
+def _worst_jitter_margin(
+    template: Template,
+    placed: RealObject,
+    rules: PlacementRules,
+    settings: PlanSettings,
+    own: Mapping[str, Any],
+) -> float:
+    """[m] The open hand's least margin (:func:`_margin`) for ``template`` over ``placed``
+    (the object on the placement's support) moved to every corner of the rule's perception
+    error (``jitter_shift``, ``jitter_yaw``; +inf when off, -inf when the planner refuses a
+    start)."""
+    if rules.jitter_shift <= 0.0 and rules.jitter_yaw <= 0.0:
+        return np.inf
+    centre = template.pose.position
+    worst = np.inf
+    for dx in (-rules.jitter_shift, rules.jitter_shift):
+        for dy in (-rules.jitter_shift, rules.jitter_shift):
+            for yaw in (-rules.jitter_yaw, rules.jitter_yaw):
+                result = _margin(template, jittered(placed, centre, dx, dy, yaw), rules, settings, own)
+                worst = min(worst, -np.inf if result is None else result[0])
+    return float(worst)
+
+
 def _clears_jitter(
     template: Template,
     placed: RealObject,
@@ -709,16 +757,51 @@ def _clears_jitter(
     """Whether the open hand for ``template`` clears ``placed`` (the object on the placement's
     support) moved to every corner of the rule's perception error (``jitter_shift``,
     ``jitter_yaw``; True when off)."""
-    if rules.jitter_shift <= 0.0 and rules.jitter_yaw <= 0.0:
-        return True
-    centre = template.pose.position
-    for dx in (-rules.jitter_shift, rules.jitter_shift):
-        for dy in (-rules.jitter_shift, rules.jitter_shift):
-            for yaw in (-rules.jitter_yaw, rules.jitter_yaw):
-                result = _margin(template, jittered(placed, centre, dx, dy, yaw), rules, settings, own)
-                if result is None or result[0] < 0.0:
-                    return False
-    return True
+    return _worst_jitter_margin(template, placed, rules, settings, own) >= 0.0
+
+
+@functools.cache
+def _thumb_base_lower() -> float:
+    """[rad] The lower limit of the thumb's base rotation (rh_THJ5) in the hand's model."""
+    return float(load_hand_spec().joint(THUMB_BASE).range[0])
+
+
+THUMB_BASE = "rh_THJ5"
+"""The thumb's base rotation joint that ``PlacementRules.jitter_thumb`` turns."""
+
+
+def _thumb_out(template: Template, settings: PlanSettings, own: Mapping[str, Any], delta: float) -> dict | None:
+    """The placement's own pre-grasp changes ``own`` with the open thumb's base rotation
+    ``delta`` [rad] further towards its lower limit (None: the grasp type's open posture does
+    not set it, or it is at the limit already)."""
+    entry = resolve_grasp(template, None)
+    config = entry.pregrasp_from(_pregrasp_fields(settings, entry.name, own))
+    opened = dict(getattr(config, "open_posture", {}) or {})
+    if THUMB_BASE not in opened:
+        return None
+    turned = max(_thumb_base_lower(), opened[THUMB_BASE] - delta)
+    if turned >= opened[THUMB_BASE]:
+        return None
+    return {**own, "open_posture": {**opened, THUMB_BASE: turned}}
+
+
+def _wider_thumb(
+    here: Placement, placed: RealObject, rules: PlacementRules, settings: PlanSettings, worst: float
+) -> tuple[Placement, float]:
+    """``here`` with the open thumb turned out by ``rules.jitter_thumb`` when that clears the
+    rule's clearances at the nominal pose and leaves more room than ``worst`` [m] at the
+    worst corner of the perception error; else ``here``. Returns (placement, its worst
+    corner's margin [m])."""
+    wide = _thumb_out(here.template, settings, here.pregrasp, rules.jitter_thumb)
+    if wide is None:
+        return here, worst
+    result = _margin(here.template, placed, rules, settings, wide)
+    if result is None or result[0] < rules.preferred_clearance:
+        return here, worst
+    wide_worst = _worst_jitter_margin(here.template, placed, rules, settings, wide)
+    if wide_worst <= worst:
+        return here, worst
+    return dataclasses.replace(here, margin=result[0], closest=result[1], pregrasp=wide), wide_worst
 
 
 REACH = 0.02
@@ -803,10 +886,11 @@ def place(
             points and their shadows, :func:`vmgrasp.perception.cloud_fit.completed_cloud`).
 
     Returns:
-        The first placement that clears (with ``rules.jitter_shift`` or ``jitter_yaw``: at
-        every corner of that error too, else the first that clears at the nominal pose),
-        or the one with the largest margin if none does; None when no candidate is
-        graspable.
+        The first placement that clears (its open thumb turned out by
+        ``rules.jitter_thumb`` where that leaves more room at the worst corner of the
+        perception error; with ``rules.jitter_search``, the first that clears every corner,
+        else the first that clears at the nominal pose), or the one with the largest margin
+        if none does; None when no candidate is graspable.
     """
     rules = rules or PlacementRules()
     settings = settings or PlanSettings()
@@ -846,8 +930,12 @@ def place(
             here = Placement(candidate, turned, support, label, result[0], result[1], tried, own)
             if best is None or here.margin > best.margin:
                 best = here
-            if here.margin >= rules.preferred_clearance and _clears_jitter(turned, placed, rules, settings, own):
-                return dataclasses.replace(here, tried=tried)
+            if here.margin >= rules.preferred_clearance:
+                worst = _worst_jitter_margin(turned, placed, rules, settings, own)
+                if worst < 0.0 and rules.jitter_thumb > 0.0:
+                    here, worst = _wider_thumb(here, placed, rules, settings, worst)
+                if worst >= 0.0 or not rules.jitter_search:
+                    return dataclasses.replace(here, tried=tried)
             if here.margin >= 0.0 and first_clear is None:
                 first_clear = here
     chosen = first_clear or best
