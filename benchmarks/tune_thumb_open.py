@@ -51,6 +51,7 @@ CANDIDATES: dict[str, PlacementRules | tuple[PlacementRules, PlanSettings]] = {
     "0.4 rad where they need it": dataclasses.replace(PlacementRules(), jitter_thumb=0.4),
     "0.3 rad where half the error's corners need it": dataclasses.replace(PlacementRules(), jitter_shift=0.005,
                                                                            jitter_yaw=7.5),
+    "0.3 rad, then a search past what still does not clear": dataclasses.replace(PlacementRules(), jitter_search=True),
 }
 """Candidates: placement rules (``PlacementRules.jitter_thumb``: the thumb turned out only at
 an approach whose open hand does not clear the object moved to every corner of the error,

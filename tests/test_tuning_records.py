@@ -268,7 +268,7 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     root = Path(__file__).resolve().parents[1]
     spec = tomllib.loads((root / "benchmarks" / "tuning" / "objects" / "placement.toml").read_text())
     folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop37").iterdir() if p.is_dir()}
-    assert len(folders) == 9 and any(f.startswith("chosen-") for f in folders)
+    assert len(folders) == 10 and any(f.startswith("chosen-") for f in folders)
     for folder in folders:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]

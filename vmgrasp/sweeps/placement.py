@@ -216,9 +216,9 @@ class PlacementRules:
             does not lead the fingers by more. A grasp type whose open posture does not
             set ``rh_THJ5`` (the lateral pinch) keeps its thumb. Chosen at stop 37 on
             generated shapes (benchmarks/tune_thumb_open.py: 0.3 rad 173 of 195 trials
-            against 165, 0.2 rad 169; 0.3 rad against half the error 171; the wrap's
-            thumb at -1.0 everywhere 166) and on the objects' tuning subset (13 of 20, 63
-            of 100 against 12, 57).
+            against 165, 0.2 rad 169, 0.4 rad 170; 0.3 rad against half the error 171;
+            the wrap's thumb at -1.0 everywhere 166; with ``jitter_search`` 167) and on the
+            objects' tuning subset (13 of 20, 63 of 100 against 12, 57).
         long_box_ratio: a flat box lying flat at least this many times as long as it is
             wide (rule 1) is taken by the fit's cylinder along its length, a handle
             wrapped at a table's edge as lying cylinders are, before its end is pinched,
