@@ -28,15 +28,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import tempfile
-import time
 from pathlib import Path
 
-import mujoco
-from tune_clearance import clearance_shapes  # benchmarks/ is on the path when this file is run as a script
-from tune_large_sphere import score, write_held_table
+# benchmarks/ is on the path when this file is run as a script; clearance_shapes: this search's shapes, for its test
+from tune_clearance import clearance_shapes, run_shape_search  # noqa: F401
 
-import vmgrasp
 from vmgrasp.sweeps.placement import PlacementRules
 
 CANDIDATES = {
@@ -58,24 +54,11 @@ def main() -> None:
     args = ap.parse_args()
     rules = {name: dataclasses.replace(PlacementRules(), jitter_shift=s, jitter_yaw=y, **PINNED)
              for name, (s, y) in CANDIDATES.items()}  # fmt: skip
-    start = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="vmgrasp-jitter-clearance-") as tmp:
-        objects = clearance_shapes(Path(tmp))
-        table = score(objects, rules, args.workers)
-    wall = time.perf_counter() - start
-    lines = [
-        "# An approach chosen to clear the perception error: synthetic shapes",
-        "",
-        f"vmgrasp {vmgrasp.__version__}, MuJoCo {mujoco.__version__}; `python benchmarks/tune_jitter_clearance.py "
-        f"--workers {args.workers}`, {wall:.0f} s. benchmarks/tune_clearance.py's shapes (resting on the table, a "
-        "user's mesh, friction 1.0), each placed and planned once and executed at its nominal placement and 4 "
-        "jittered ones (seed 0); successful trials of 5 per shape, and shapes held (3 or more of 5). A candidate "
-        "is `PlacementRules.jitter_shift` and `jitter_yaw`: the first approach whose open hand clears the object "
-        "at every corner of that error.",
-        "",
-    ]
-    write_held_table(OUT, lines, "(`jitter_shift`, `jitter_yaw`)", [o.name for o in objects], table, "shapes")
-
+    run_shape_search(rules, args.workers, script="tune_jitter_clearance.py",
+                     title="An approach chosen to clear the perception error: synthetic shapes",
+                     candidate="A candidate is `PlacementRules.jitter_shift` and `jitter_yaw`: the first approach "
+                     "whose open hand clears the object at every corner of that error.",
+                     first="(`jitter_shift`, `jitter_yaw`)", out=OUT)
 
 if __name__ == "__main__":
     main()

@@ -27,15 +27,10 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import tempfile
-import time
 from pathlib import Path
 
-import mujoco
-from tune_clearance import clearance_shapes  # benchmarks/ is on the path when this file is run as a script
-from tune_large_sphere import score, write_held_table
+from tune_clearance import run_shape_search  # benchmarks/ is on the path when this file is run as a script
 
-import vmgrasp
 from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
 
 WRAP = {"rh_THJ4": 1.15, "rh_THJ2": -0.5, "rh_THJ1": -0.26}
@@ -70,25 +65,13 @@ def main() -> None:
     if unknown:
         raise SystemExit(f"error: unknown candidate(s) {unknown}; known: {list(CANDIDATES)}")
     chosen = {name: CANDIDATES[name] for name in names}
-    start = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="vmgrasp-thumb-open-") as tmp:
-        objects = clearance_shapes(Path(tmp))
-        table = score(objects, chosen, args.workers)
-    wall = time.perf_counter() - start
-    lines = [
-        "# The open thumb swung further out: synthetic shapes",
-        "",
-        f"vmgrasp {vmgrasp.__version__}, MuJoCo {mujoco.__version__}; `python benchmarks/tune_thumb_open.py "
-        f"--workers {args.workers}`, {wall:.0f} s. benchmarks/tune_clearance.py's shapes (resting on the table, a "
-        "user's mesh, friction 1.0), each placed and planned once and executed at its nominal placement and 4 "
-        "jittered ones (seed 0); successful trials of 5 per shape, and shapes held (3 or more of 5). A candidate "
-        "is the open thumb's base rotation `rh_THJ5` [rad] in a grasp type's pre-grasp, always, or by "
-        "`PlacementRules.jitter_thumb`, only at an approach whose open hand does not clear the object moved to "
-        "every corner of the error (`jitter_shift`, `jitter_yaw`; the approach chosen as today).",
-        "",
-    ]
-    write_held_table(OUT, lines, "open thumb", [o.name for o in objects], table, "shapes")
-
+    run_shape_search(chosen, args.workers, script="tune_thumb_open.py",
+                     title="The open thumb swung further out: synthetic shapes",
+                     candidate="A candidate is the open thumb's base rotation `rh_THJ5` [rad] in a grasp type's "
+                     "pre-grasp, always, or by `PlacementRules.jitter_thumb`, only at an approach whose open hand does "
+                     "not clear the object moved to every corner of the error (`jitter_shift`, `jitter_yaw`; the "
+                     "approach chosen as today).",
+                     first="open thumb", out=OUT)
 
 if __name__ == "__main__":
     main()

@@ -542,7 +542,7 @@ def test_the_jitter_clearance_passes_an_approach_the_moved_object_would_start_in
     from dataclasses import replace
 
     from vmgrasp import objects
-    from vmgrasp.sweeps.placement import _clears_jitter, place
+    from vmgrasp.sweeps.placement import _worst_jitter_margin, place
 
     def placed(name, **rules):
         obj = objects.load(name)
@@ -553,11 +553,13 @@ def test_the_jitter_clearance_passes_an_approach_the_moved_object_would_start_in
     real, today = placed("cdb_game_controller")
     assert today.approach == "above, tilt 0 deg, shifted 2.5 cm" and today.margin >= 0.0
     robust_rules = PlacementRules(jitter_shift=0.01, jitter_yaw=15.0)
-    assert not _clears_jitter(today.template, replace(real, support=today.support), robust_rules, PlanSettings(), {})
+    assert _worst_jitter_margin(today.template, replace(real, support=today.support), robust_rules, PlanSettings(),
+                                {}) < 0.0
     _, robust = placed("cdb_game_controller", jitter_shift=0.01, jitter_yaw=15.0)
     assert robust.approach == "above, tilt 20 deg, shifted 2.5 cm" and robust.tried > today.tried
     assert robust.pregrasp == {}
-    assert _clears_jitter(robust.template, replace(real, support=robust.support), robust_rules, PlanSettings(), {})
+    assert _worst_jitter_margin(robust.template, replace(real, support=robust.support), robust_rules, PlanSettings(),
+                                {}) >= 0.0
     _, sugar = placed("ycb_sugar_box")
     _, sugar_robust = placed("ycb_sugar_box", jitter_shift=0.01, jitter_yaw=15.0)
     assert sugar_robust.approach == sugar.approach and sugar_robust.template == sugar.template

@@ -322,7 +322,8 @@ class Placement:
         closest: which hand geom comes closest, to what.
         tried: how many approaches were tried.
         pregrasp: pre-grasp fields the placement plans with, over the settings' own
-            (a ball's ``centre_height`` on a table: ``PlacementRules.ball_centre_height``).
+            (a ball's ``centre_height`` on a table: ``PlacementRules.ball_centre_height``;
+            the open thumb turned out for the perception error: ``jitter_thumb``).
     """
 
     candidate: TemplateCandidate
@@ -696,16 +697,11 @@ def approaches(
                 yield "top edge", _turned(template, np.column_stack([np.cross(y, z), y, z])), None
 
 
-def _margin(
-    template: Template,
-    real: RealObject,
-    rules: PlacementRules,
-    settings: PlanSettings,
-    pregrasp: Mapping[str, Any] | None = None,
-) -> tuple[float, str] | None:
-    """(margin [m], closest pair) of the open hand for ``template``: its least gap to the
-    table minus ``table_clearance`` or to the object minus ``object_clearance``; None when
-    the planner refuses the start (the hand inside the template). ``pregrasp``: the
+def _open_hand(
+    template: Template, settings: PlanSettings, pregrasp: Mapping[str, Any] | None
+) -> tuple[Pose, dict[str, float], np.ndarray] | None:
+    """(palm pose, wrist angles, 24 joint angles [rad]) of the open hand for ``template``;
+    None when the planner refuses the start (the hand inside the template). ``pregrasp``: the
     placement's own pre-grasp changes, over the settings'."""
     entry = resolve_grasp(template, None)
     try:
@@ -714,14 +710,36 @@ def _margin(
         coupled = build_coupled_model(template, entry, params, entry.pregrasp_from(fields))
     except PlanningError:
         return None
-    world = build_world(coupled.palm, real, coupled.pregrasp.wrist)
-    q0 = coupled.hand_q(coupled.qpos0)[0]
+    return coupled.palm, coupled.pregrasp.wrist, coupled.hand_q(coupled.qpos0)[0]
+
+
+def _hand_margin(hand: tuple[Pose, dict[str, float], np.ndarray], real: RealObject, rules: PlacementRules
+                 ) -> tuple[float, str]:  # fmt: skip
+    """(margin [m], closest pair) of the open hand ``hand`` (:func:`_open_hand`) by ``real``:
+    its least gap to the table minus ``table_clearance`` or to the object minus
+    ``object_clearance``."""
+    palm, wrist, q0 = hand
+    world = build_world(palm, real, wrist)
     worst = (np.inf, "")
     for geoms, margin in ((world.support_geoms, rules.table_clearance), (world.object_geoms, rules.object_clearance)):
-        hand, other, dist = start_clearance(world, q0, REACH, others=geoms)
+        name, other, dist = start_clearance(world, q0, REACH, others=geoms)
         if dist - margin < worst[0]:
-            worst = (dist - margin, f"{hand} to {other}")
+            worst = (dist - margin, f"{name} to {other}")
     return worst
+
+
+def _margin(
+    template: Template,
+    real: RealObject,
+    rules: PlacementRules,
+    settings: PlanSettings,
+    pregrasp: Mapping[str, Any] | None = None,
+) -> tuple[float, str] | None:
+    """(margin [m], closest pair) of the open hand for ``template`` (:func:`_hand_margin`);
+    None when the planner refuses the start (the hand inside the template). ``pregrasp``: the
+    placement's own pre-grasp changes, over the settings'."""
+    hand = _open_hand(template, settings, pregrasp)
+    return None if hand is None else _hand_margin(hand, real, rules)
 
 
 def _worst_jitter_margin(
@@ -733,31 +751,17 @@ def _worst_jitter_margin(
 ) -> float:
     """[m] The open hand's least margin (:func:`_margin`) for ``template`` over ``placed``
     (the object on the placement's support) moved to every corner of the rule's perception
-    error (``jitter_shift``, ``jitter_yaw``; +inf when off, -inf when the planner refuses a
-    start)."""
+    error (``jitter_shift``, ``jitter_yaw``; +inf when off, -inf when the planner refuses the
+    start). The open hand is built once: only the object moves."""
     if rules.jitter_shift <= 0.0 and rules.jitter_yaw <= 0.0:
         return np.inf
+    hand = _open_hand(template, settings, own)
+    if hand is None:
+        return -np.inf
     centre = template.pose.position
-    worst = np.inf
-    for dx in (-rules.jitter_shift, rules.jitter_shift):
-        for dy in (-rules.jitter_shift, rules.jitter_shift):
-            for yaw in (-rules.jitter_yaw, rules.jitter_yaw):
-                result = _margin(template, jittered(placed, centre, dx, dy, yaw), rules, settings, own)
-                worst = min(worst, -np.inf if result is None else result[0])
-    return float(worst)
-
-
-def _clears_jitter(
-    template: Template,
-    placed: RealObject,
-    rules: PlacementRules,
-    settings: PlanSettings,
-    own: Mapping[str, Any],
-) -> bool:
-    """Whether the open hand for ``template`` clears ``placed`` (the object on the placement's
-    support) moved to every corner of the rule's perception error (``jitter_shift``,
-    ``jitter_yaw``; True when off)."""
-    return _worst_jitter_margin(template, placed, rules, settings, own) >= 0.0
+    corners = [(dx, dy, yaw) for dx in (-rules.jitter_shift, rules.jitter_shift)
+               for dy in (-rules.jitter_shift, rules.jitter_shift) for yaw in (-rules.jitter_yaw, rules.jitter_yaw)]
+    return float(min(_hand_margin(hand, jittered(placed, centre, *c), rules)[0] for c in corners))
 
 
 @functools.cache
