@@ -17,6 +17,8 @@ templates' order is covered: a field that acts on the approaches needs the searc
 Stop 34: ``python benchmarks/subset_reach.py standing_box_wrap=false long_box_ratio=0.0``
 (20 objects x 46 candidates, 15 s): none differs.
 Stop 35: ``python benchmarks/subset_reach.py fit.THIN_HANDLE=0 fit.THIN_ROD=false``: none differs.
+Stop 38: ``python benchmarks/subset_reach.py thick_box_sphere=0.0`` (19 s): 119 of 1240 pairs differ,
+all on the padlock and the large clamp.
 
 ``--pipeline``: the pipeline search's objects instead (benchmarks/tune_pipeline.py: its
 tuning objects and its SHAPES, at its seeds), each seen by the camera and fitted from the

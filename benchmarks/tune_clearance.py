@@ -68,12 +68,17 @@ CANDIDATES = {
     "8 mm preferred": 0.008,
 }
 """Candidate ``PlacementRules.preferred_clearance`` [m]."""
+STOP38_PINNED = {"thick_box_sphere": 0.0}
+"""The placement rule before stop 38's thick flat box taken from above (benchmarks/
+tune_thick_box.py): every generated-shape search run before it pins it off, so that it
+reruns as recorded (this one, tune_jitter_clearance.py, tune_thumb_open.py and
+tune_long_box_span.py hold shapes whose placement candidates it reorders)."""
 PINNED = {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
-          "jitter_thumb": 0.0}
+          "jitter_thumb": 0.0, **STOP38_PINNED}  # fmt: skip
 """Rules pinned to what they were when the search was run (stop 34, before a box standing
 on edge and a long flat box were wrapped first: benchmarks/tune_standing_box.py,
-tune_long_box.py; and before stop 37's open thumb turned out: tune_thumb_open.py), so that
-it reruns as recorded."""
+tune_long_box.py; before stop 37's open thumb turned out: tune_thumb_open.py; before stop
+38's thick flat box rule), so that it reruns as recorded."""
 OUT = Path(__file__).parent / "results" / "tuning" / "clearance" / "scores.md"
 
 

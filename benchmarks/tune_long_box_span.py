@@ -95,7 +95,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = {name: dataclasses.replace(PlacementRules(), long_box_ratio=r, long_box_span=f)
+    # thick_box_sphere off: as this search ran (stop 35), before stop 38's thick flat box rule
+    rules = {name: dataclasses.replace(PlacementRules(), long_box_ratio=r, long_box_span=f, thick_box_sphere=0.0)
              for name, (r, f) in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     cases = [(f"{cat} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", (a, b, c), cat) for cat in CATEGORIES

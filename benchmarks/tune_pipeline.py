@@ -95,6 +95,9 @@ they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
 STOP37_REPR = ", jitter_search=True, jitter_thumb=0.0"
 """The placement rule's stop-37 fields (the jitter search switch and the wider open thumb)
 where they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+STOP38_REPR = ", thick_box_sphere=0.0, thick_box_sphere_below=0.08"
+"""The placement rule's stop-38 fields (a thick flat box taken from above by the power sphere)
+where they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
 
 
 STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
@@ -103,9 +106,20 @@ corners need it), off: the candidates compared before it keep their meaning (the
 then ``STOP36_REPR`` and ``STOP37_REPR``, left out of the key)."""
 
 
+STOP37_RULES = {"thick_box_sphere": 0.0, "thick_box_sphere_below": 0.08}
+"""The placement rule's stop-38 choice (a thick flat box taken from above by the power sphere),
+off: the candidates compared before it keep their meaning (their repr is then ``STOP38_REPR``,
+left out of the key)."""
+
+
+def _before_stop38(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-38 thick flat box rule off."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP37_RULES))
+
+
 def _before_stop37(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the placement rule's stop-37 open thumb off."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP36_RULES))
+    """``s`` with the placement rule's stop-37 open thumb and stop-38 thick flat box rule off."""
+    return _before_stop38(dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP36_RULES)))
 
 
 def _before_stop36(s: PipelineSettings) -> PipelineSettings:
@@ -272,7 +286,11 @@ CANDIDATES = {
     # stop 37: an approach whose open hand does not clear the seen object moved to every corner of a 1 cm,
     # 15 deg error takes the open thumb turned 0.3 rad further out (PlacementRules.jitter_thumb;
     # benchmarks/tune_thumb_open.py)
-    "the open thumb turned out where the error's corners need it (adopted)": PipelineSettings(),
+    "the open thumb turned out where the error's corners need it (adopted at stop 37)":
+        _before_stop38(PipelineSettings()),
+    # stop 38: a flat box lying flat at least 2.5 cm thick taken by the fit's sphere (under 8 cm) from above
+    # before its end is pinched (PlacementRules.thick_box_sphere; benchmarks/tune_thick_box.py)
+    "a thick flat box taken from above by the sphere (adopted)": PipelineSettings(),
 }
 
 
@@ -388,11 +406,11 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that keys its
-    cached trials."""
+    less ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and
+    ``STOP32_REPR``) that keys its cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    for part in (STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR):
+    for part in (STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR):
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

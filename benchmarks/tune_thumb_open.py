@@ -29,7 +29,7 @@ import argparse
 import dataclasses
 from pathlib import Path
 
-from tune_clearance import run_shape_search  # benchmarks/ is on the path when this file is run as a script
+from tune_clearance import STOP38_PINNED, run_shape_search  # benchmarks/ is on the path when run as a script
 
 from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
 
@@ -37,16 +37,18 @@ WRAP = {"rh_THJ4": 1.15, "rh_THJ2": -0.5, "rh_THJ1": -0.26}
 """The medium wrap's registry open thumb but its THJ5 [rad]."""
 BEFORE = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
 """The placement rule before stop 37 (the open hand checked at the nominal pose alone)."""
+RULES = dataclasses.replace(PlacementRules(), **STOP38_PINNED)
+"""Today's placement rule as this search ran (stop 37: before stop 38's thick flat box rule)."""
 CANDIDATES: dict[str, PlacementRules | tuple[PlacementRules, PlanSettings]] = {
-    "the registry's (wrap THJ5 -0.7, sphere -0.4; before stop 37)": dataclasses.replace(PlacementRules(), **BEFORE),
-    "wrap -1.0 always": (dataclasses.replace(PlacementRules(), **BEFORE),
+    "the registry's (wrap THJ5 -0.7, sphere -0.4; before stop 37)": dataclasses.replace(RULES, **BEFORE),
+    "wrap -1.0 always": (dataclasses.replace(RULES, **BEFORE),
                          PlanSettings(pregrasp={"medium_wrap": {"open_posture": {**WRAP, "rh_THJ5": -1.0}}})),
-    "0.3 rad further out where the corners need it (adopted)": PlacementRules(),
-    "0.2 rad where they need it": dataclasses.replace(PlacementRules(), jitter_thumb=0.2),
-    "0.4 rad where they need it": dataclasses.replace(PlacementRules(), jitter_thumb=0.4),
-    "0.3 rad where half the error's corners need it": dataclasses.replace(PlacementRules(), jitter_shift=0.005,
+    "0.3 rad further out where the corners need it (adopted)": RULES,
+    "0.2 rad where they need it": dataclasses.replace(RULES, jitter_thumb=0.2),
+    "0.4 rad where they need it": dataclasses.replace(RULES, jitter_thumb=0.4),
+    "0.3 rad where half the error's corners need it": dataclasses.replace(RULES, jitter_shift=0.005,
                                                                            jitter_yaw=7.5),
-    "0.3 rad, then a search past what still does not clear": dataclasses.replace(PlacementRules(), jitter_search=True),
+    "0.3 rad, then a search past what still does not clear": dataclasses.replace(RULES, jitter_search=True),
 }
 """Candidates: placement rules (``PlacementRules.jitter_thumb``: the thumb turned out only at
 an approach whose open hand does not clear the object moved to every corner of the error,

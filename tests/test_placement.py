@@ -3,6 +3,7 @@ object's friction in the physical world."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
@@ -610,3 +611,33 @@ def test_the_jitter_thumb_turns_the_open_thumb_out_where_the_moved_object_would_
     assert placed("ycb_chips_can", rule)[1].pregrasp == {}
     _, off = placed("cdb_game_controller", PlacementRules(jitter_shift=0.0, jitter_yaw=0.0, jitter_thumb=0.3))
     assert off.pregrasp == {} and off.template == plain.template
+
+
+def test_a_thick_flat_object_is_taken_from_above_by_the_sphere_and_lifted(tmp_path):
+    # the YCB large clamp lies flat, 3.7 cm thick: pinched at a table's edge it is left on the
+    # table; taken from above by the fit's 7.2 cm sphere (PlacementRules.thick_box_sphere) it is lifted
+    rules = PlacementRules()
+    assert (rules.thick_box_sphere, rules.thick_box_sphere_below) == (0.025, 0.08)
+    clamp = vmgrasp.objects.load("ycb_large_clamp")
+    fit = vmgrasp.fit_template(clamp.mesh())
+    assert fit.best.kind == "box" and fit.best.sizes["thickness"] > 0.035
+    assert [c.kind for c in placement_candidates(fit, Pose(), rules)][:2] == ["sphere", "box"]
+    result = vmgrasp.grasp_object(clamp)
+    assert result.template.kind == "sphere" and result.placement.approach.startswith("above")
+    assert result.success, result.outcome.reason
+    off = vmgrasp.grasp_object(clamp, rules=PlacementRules(thick_box_sphere=0.0))
+    assert off.template.kind == "box" and off.placement.approach == "table edge"
+    assert not off.success and off.outcome.height_gained < 0.05
+
+    def first(size: tuple[float, float, float], **changes) -> str:
+        box = trimesh.creation.box(size)
+        box.apply_translation((0.0, 0.0, size[2] / 2))
+        fitted = vmgrasp.fit_template(vmgrasp.objects.load(_export(box, tmp_path / f"{size}.stl")).mesh())
+        assert fitted.best.kind == "box"
+        return placement_candidates(fitted, Pose(), dataclasses.replace(rules, **changes))[0].kind
+
+    assert first((0.07, 0.055, 0.03)) == "sphere"  # its sphere is 6.3 cm
+    assert first((0.07, 0.055, 0.03), thick_box_sphere=0.035) == "box"
+    assert first((0.10, 0.07, 0.02)) == "box"  # thinner than 2.5 cm: pinched
+    assert first((0.09, 0.07, 0.04)) == "box"  # its 8.2 cm sphere would be planned as a large ball
+    assert first((0.09, 0.07, 0.04), thick_box_sphere_below=0.09) == "sphere"

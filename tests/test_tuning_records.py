@@ -1,6 +1,7 @@
 """The tuning records (benchmarks/tuning/*.toml) and their runner (benchmarks/tune.py)."""
 
 import csv
+import dataclasses
 import importlib.util
 import math
 import sys
@@ -256,7 +257,7 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
 
 
 def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
-    """stop 37's candidates, run into benchmarks/results/tuning/objects_stop37/, keep their
+    """stop 38's candidates, run into benchmarks/results/tuning/objects_stop38/, keep their
     folders' keys (the candidates run before the stop's default changed pin the earlier rule,
     whose off values are left out of the key)."""
     import tomllib
@@ -267,8 +268,8 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     search = _load_script("tune_objects")
     root = Path(__file__).resolve().parents[1]
     spec = tomllib.loads((root / "benchmarks" / "tuning" / "objects" / "placement.toml").read_text())
-    folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop37").iterdir() if p.is_dir()}
-    assert len(folders) == 10 and any(f.startswith("chosen-") for f in folders)
+    folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop38").iterdir() if p.is_dir()}
+    assert len(folders) == 5 and any(f.startswith("chosen-") for f in folders)
     for folder in folders:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
@@ -351,7 +352,7 @@ def test_the_clearance_search_pins_the_rules_it_was_run_with_and_its_mugs_have_h
     assert search.CANDIDATES["first that clears (today)"] == PlacementRules().preferred_clearance == 0.0
     # run before those rules (stop 34's wrapped boxes, stop 37's open thumb)
     assert search.PINNED == {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
-                             "jitter_thumb": 0.0}
+                             "jitter_thumb": 0.0, "thick_box_sphere": 0.0}
     mug = search.mug(tmp_path, "mug", 0.075, 0.09, 0.03)
     mesh = mug.mesh()
     assert len(mug.pieces) == 4 and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
@@ -461,7 +462,7 @@ def test_the_jitter_clearance_search_keeps_today_s_rule_on_the_clearance_search_
 
     search = _load_script("tune_jitter_clearance")
     # the search as it ran at stop 36: searching past, the registry's thumb; the stop-37 default does neither
-    assert search.PINNED == {"jitter_search": True, "jitter_thumb": 0.0}
+    assert search.PINNED == {"jitter_search": True, "jitter_thumb": 0.0, "thick_box_sphere": 0.0}
     today = PlacementRules()
     assert not today.jitter_search and today.jitter_thumb > 0
     assert search.CANDIDATES["off: the nominal pose alone (stop 36)"] == (0, 0)
@@ -487,7 +488,9 @@ def test_the_thumb_open_search_chose_today_s_rule_and_its_before_is_the_rule_bef
 
     search = _load_script("tune_thumb_open")
     today = PlacementRules()
-    assert search.CANDIDATES["0.3 rad further out where the corners need it (adopted)"] == today
+    # run at stop 37, before stop 38's thick flat box rule, which it pins off
+    assert search.CANDIDATES["0.3 rad further out where the corners need it (adopted)"] == dataclasses.replace(
+        today, thick_box_sphere=0.0)
     assert (today.jitter_shift, today.jitter_yaw) == (Jitter().shift, Jitter().yaw)
     assert (today.jitter_search, today.jitter_thumb) == (False, 0.3)
     before = search.CANDIDATES["the registry's (wrap THJ5 -0.7, sphere -0.4; before stop 37)"]
@@ -495,5 +498,32 @@ def test_the_thumb_open_search_chose_today_s_rule_and_its_before_is_the_rule_bef
     wrap = grasps.get("medium_wrap").pregrasp.open_posture
     assert {k: v for k, v in wrap.items() if k != "rh_THJ5"} == search.WRAP and wrap["rh_THJ5"] == -0.7
     scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "thumb_open"
+              / "scores.md").read_text()  # fmt: skip
+    assert all(f"| {name} |" in scores for name in search.CANDIDATES)
+
+
+def test_the_thick_box_search_chose_today_s_rule_and_its_shapes_are_as_declared(tmp_path):
+    from vmgrasp.objects import fit_template
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_thick_box")
+    today = PlacementRules()
+    chosen = [v for k, v in search.CANDIDATES.items() if k.endswith("(chosen)")]
+    assert chosen == [(today.thick_box_sphere, today.thick_box_sphere_below)] == [(0.025, 0.08)]
+    assert search.CANDIDATES["off: the pinch first (before)"][0] == 0.0
+    # the shapes are the script's own meshes, lying flat at their declared sizes
+    puck = search.thick_shape(tmp_path, "puck", "puck", 0.065, 0.065, 0.03, "tool")
+    assert puck.category == "tool" and puck.density == 1200.0
+    assert puck.mesh().bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    assert list(puck.mesh().extents) == pytest.approx([0.065, 0.065, 0.03], abs=1e-3)
+    soap = search.thick_shape(tmp_path, "soap", "ellipsoid", 0.085, 0.075, 0.033, "box")
+    assert list(soap.mesh().extents) == pytest.approx([0.085, 0.075, 0.033], abs=1e-3)
+    assert fit_template(puck.mesh()).best.kind == "box"
+    # a candidate that orders the placement candidates alike is not rerun: the order is what differs
+    box = search.thick_shape(tmp_path, "box", "box", 0.07, 0.055, 0.03, "box")
+    off, on = PlacementRules(thick_box_sphere=0.0), PlacementRules()
+    assert search.order(box, off)[0][0] == "box" and search.order(box, on)[0][0] == "sphere"
+    assert search.order(box, PlacementRules(thick_box_sphere=0.035)) == search.order(box, off)
+    scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "thick_box"
               / "scores.md").read_text()  # fmt: skip
     assert all(f"| {name} |" in scores for name in search.CANDIDATES)

@@ -14,7 +14,10 @@ object (no per-object table):
    direction, when it stands on its end) rather than pinching its top edge; so does a
    flat box lying flat at least ``long_box_ratio`` times as long as it is wide (a
    toothbrush, a wrench, a ruler), wrapped as a handle at a table's edge rather than
-   pinched at its end. An
+   pinched at its end; a flat box lying flat at least ``thick_box_sphere`` thick (a
+   computer mouse, a clamp) gives way to the fit's sphere when that is graspable and
+   under ``thick_box_sphere_below``: a person takes it from above with the whole hand
+   rather than pinching its end at a table's edge. An
    upright cylinder too wide for the wrap but within the power sphere's sizes (a 10 cm
    can) takes its place in the ranking as a sphere of its diameter on its top
    (``top_sphere``): a person takes a wide can or jar from above, the fingers spread
@@ -219,6 +222,22 @@ class PlacementRules:
             against 165, 0.2 rad 169, 0.4 rad 170; 0.3 rad against half the error 171;
             the wrap's thumb at -1.0 everywhere 166; with ``jitter_search`` 167) and on the
             objects' tuning subset (13 of 20, 63 of 100 against 12, 57).
+        thick_box_sphere: [m] a flat box lying flat (rule 1) at least this thick (the
+            fit's box thickness) is taken by the fit's sphere, from above as a ball on the
+            table is, before its end is pinched, when that sphere is graspable (0: never):
+            a person takes a computer mouse, a padlock or a clamp lying on a table with the
+            whole hand from above, and the lateral pinch, its thumb on top and its index
+            under the edge, lifts few flat objects thicker than 2.5-3 cm or heavier than
+            0.3 kg (benchmarks/results/payload.md). Chosen at stop 38 on generated thick
+            flat shapes (benchmarks/tune_thick_box.py: 2.5 cm with ``thick_box_sphere_below``
+            8 cm holds 24 of 35 shapes in 109 of 175 trials against 20 in 102 off; 3 cm 22
+            in 105, 2 cm 104; any sphere 22 in 99) and on the objects' tuning subset (14 of
+            20, 67 of 100 against 13, 63: the large clamp).
+        thick_box_sphere_below: [m] the thick-box rule takes only a fitted sphere smaller
+            than this: a larger one is planned as a large ball is (tilted first, the
+            registry's centre 8 cm along the fingers), and on generated shapes the 9 x 7 x
+            4 cm boxes, whose fitted sphere is 8.2 cm, are held by the pinch in 5 and 4 of
+            5 trials and by that sphere in none.
         long_box_ratio: a flat box lying flat at least this many times as long as it is
             wide (rule 1) is taken by the fit's cylinder along its length, a handle
             wrapped at a table's edge as lying cylinders are, before its end is pinched,
@@ -278,6 +297,8 @@ class PlacementRules:
     jitter_yaw: float = 15.0
     jitter_search: bool = False
     jitter_thumb: float = 0.3
+    thick_box_sphere: float = 0.025
+    thick_box_sphere_below: float = 0.08
 
 
 @dataclass(frozen=True)
@@ -415,7 +436,8 @@ def placement_candidates(
     with an upright cylinder too wide for the wrap replaced by the sphere on its top
     (:func:`top_sphere`, when ``rules.top_sphere``) and the first cylinder moved ahead of a
     long flat box lying flat (``rules.long_box_ratio``) or of a box standing on edge
-    (``rules.standing_box_wrap``); only ``kind`` if given."""
+    (``rules.standing_box_wrap``), then the fit's sphere ahead of a thick flat box lying
+    flat (``rules.thick_box_sphere``); only ``kind`` if given."""
     out = []
     for c in fit.candidates:
         if not c.graspable and rules.top_sphere:
@@ -424,10 +446,29 @@ def placement_candidates(
             out.append(c)
     wraps = [k for k, c in enumerate(out) if c.kind == "cylinder"]
     if not wraps:
-        return out
+        return _thick_box_sphere_first(out, object_pose, rules)
     boxes = [k for k, c in enumerate(out) if c.kind == "box" and _wrapped_first(c, out[wraps[0]], object_pose, rules)]
     if boxes and wraps[0] > boxes[0]:  # the fit's cylinder ahead of such a box
         out.insert(boxes[0], out.pop(wraps[0]))
+    return _thick_box_sphere_first(out, object_pose, rules)
+
+
+def _thick_box_sphere_first(
+    out: list[TemplateCandidate], object_pose: Pose, rules: PlacementRules
+) -> list[TemplateCandidate]:
+    """``out`` with the fit's first sphere moved ahead of the first box lying flat at least
+    ``rules.thick_box_sphere`` thick (0: never), when that sphere is smaller than
+    ``rules.thick_box_sphere_below``: such a box is taken from above by the power sphere
+    before its end is pinched."""
+    if rules.thick_box_sphere <= 0:
+        return out
+    spheres = [k for k, c in enumerate(out) if c.kind == "sphere" and not c.derived_from
+               and c.sizes["diameter"] < rules.thick_box_sphere_below]  # fmt: skip
+    boxes = [k for k, c in enumerate(out) if c.kind == "box" and not _standing(c, object_pose, rules)
+             and c.sizes["thickness"] >= rules.thick_box_sphere]  # fmt: skip
+    if spheres and boxes and spheres[0] > boxes[0]:
+        out = list(out)
+        out.insert(boxes[0], out.pop(spheres[0]))
     return out
 
 

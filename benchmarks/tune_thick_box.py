@@ -1,0 +1,160 @@
+"""Choose when a thick flat object lying on a table is taken from above by the power sphere
+instead of pinched at a table's edge: synthetic thick flat shapes, never a reported object.
+
+The fit calls an object with two dominant dimensions and a thin third a flat box (a
+computer mouse, a padlock, a clamp, a soap bar lying flat). The placement rule puts a flat
+box at a table's edge, its grasped end overhanging, and pinches that end, the thumb on top
+and the index under it: the pinch holds 0.3 kg of a 2 cm box at friction 0.7
+(benchmarks/results/payload.md), and a thick, heavy or rounded end leaves the object on
+the table. A person takes such an object from above with the whole hand.
+``PlacementRules.thick_box_sphere`` moves the fit's sphere ahead of a flat box lying flat
+at least that thick, when the sphere is graspable and smaller than
+``thick_box_sphere_below``; each candidate is a thickness (0: off, the pinch first) and
+that diameter.
+
+The shapes are generated here (SHAPES: boxes, flattened ellipsoids and pucks 5.5-12 cm
+long and 2.5-4.5 cm thick, lying flat; a few near the sizes of shipped objects' fits, the
+mouse's and the padlock's, but plain generated meshes, not those objects), loaded as a
+user's mesh (each twice: a packaged box's density and a tool's, CATEGORIES; friction
+1.0), each grasped as in ``vmgrasp objects run``: placed and planned once, then executed
+at the nominal placement and at 4 jittered ones (seed 0); a candidate's score is its
+successful trials, and a shape is held when 3 or more of its 5 succeed. Beside them,
+GUARDS: the pipeline search's flat shapes. A shape whose placement candidates a
+candidate orders as an earlier one did (thinner than its threshold, say, or its sphere
+too large) is not rerun: its trials are that candidate's, which it then is, placement
+for placement.
+
+    python benchmarks/tune_thick_box.py [--workers 2]
+
+writes benchmarks/results/tuning/thick_box/scores.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import mujoco
+import trimesh
+from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path when this file is run as a script
+from tune_pipeline import export_pieces, shape_objects, slug
+
+import vmgrasp
+from vmgrasp.objects import EverydayObject
+from vmgrasp.poses import Pose
+from vmgrasp.sweeps.placement import PlacementRules, placement_candidates
+
+SHAPES = (
+    # (shape, length, width, thickness) [m], lying flat (length along x)
+    ("box", 0.06, 0.045, 0.025),
+    ("box", 0.07, 0.055, 0.03),
+    ("box", 0.08, 0.06, 0.035),
+    ("box", 0.09, 0.07, 0.04),
+    ("box", 0.10, 0.065, 0.03),
+    ("box", 0.11, 0.075, 0.04),
+    ("box", 0.12, 0.08, 0.045),
+    ("box", 0.085, 0.05, 0.028),
+    ("ellipsoid", 0.10, 0.06, 0.035),
+    ("ellipsoid", 0.11, 0.065, 0.038),
+    ("ellipsoid", 0.085, 0.075, 0.033),
+    ("ellipsoid", 0.07, 0.06, 0.028),
+    ("puck", 0.065, 0.065, 0.03),
+    ("puck", 0.075, 0.075, 0.035),
+    ("puck", 0.055, 0.055, 0.025),
+    ("puck", 0.09, 0.09, 0.04),
+)
+"""The generated thick flat shapes: a box, a flattened ellipsoid (a mouse, a soap bar), a
+puck (a short upright cylinder: a tin, a padlock's body)."""
+GUARDS = ("box_2x7x12cm_flat", "paddle_1.5x7x15cm_flat", "plate_with_block_12x7cm_flat")
+"""The pipeline search's flat shapes (benchmarks/tune_pipeline.py SHAPES, at their own
+categories): a plain box, a paddle and a plate with a block on it."""
+CANDIDATES = {
+    "off: the pinch first (before)": (0.0, 0.08),
+    "2.5 cm, any sphere": (0.025, 1.0),
+    "3 cm, any sphere": (0.03, 1.0),
+    "3.5 cm, any sphere": (0.035, 1.0),
+    "2.5 cm, sphere under 8 cm (chosen)": (0.025, 0.08),
+    "3 cm, sphere under 8 cm": (0.03, 0.08),
+    "2.5 cm, sphere under 7 cm": (0.025, 0.07),
+    "2.5 cm, sphere under 9 cm": (0.025, 0.09),
+    "2 cm, sphere under 8 cm": (0.02, 0.08),
+}
+"""Candidate ``PlacementRules.thick_box_sphere`` and ``thick_box_sphere_below`` [m] (0: off)."""
+CATEGORIES = ("box", "tool")
+"""Each shape twice: as a packaged box (400 kg/m^3: a soap bar, a small carton) and as a
+tool (1200 kg/m^3: a padlock, a clamp), vmgrasp.objects.catalog.DENSITY."""
+OUT = Path(__file__).parent / "results" / "tuning" / "thick_box" / "scores.md"
+
+
+def thick_shape(folder: Path, name: str, shape: str, length: float, width: float, thickness: float,
+                category: str) -> EverydayObject:  # fmt: skip
+    """A ``shape`` ``length`` x ``width`` x ``thickness`` [m] lying flat on the table, as an
+    OBJ in ``folder``, of ``category`` (its density)."""
+    if shape == "box":
+        mesh = trimesh.creation.box((length, width, thickness))
+    elif shape == "ellipsoid":
+        mesh = trimesh.creation.icosphere(subdivisions=3)
+        mesh.apply_scale((length / 2, width / 2, thickness / 2))
+    else:  # a puck: a short cylinder standing on its face
+        mesh = trimesh.creation.cylinder(radius=length / 2, height=thickness, sections=48)
+    mesh.apply_translation((0.0, 0.0, thickness / 2))
+    return export_pieces(folder, slug(name), [mesh], category)
+
+
+def order(obj: EverydayObject, rules: PlacementRules) -> tuple:
+    """What the thick-box rule changes for ``obj``: its placement candidates' order (kinds and
+    sizes). Two candidates that order them alike place, plan and execute alike."""
+    fit = vmgrasp.fit_template(obj.mesh())
+    pose = obj.real_object(Pose()).pose
+    return tuple((c.kind, c.derived_from, repr(c.sizes)) for c in placement_candidates(fit, pose, rules))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args()
+    start = time.perf_counter()
+    cases = [(f"{cat} {shape} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", (shape, a, b, c), cat)
+             for cat in CATEGORIES for shape, a, b, c in SHAPES]  # fmt: skip
+    names = [name for name, _, _ in cases]
+    with tempfile.TemporaryDirectory(prefix="vmgrasp-thick-") as tmp:
+        objects = [thick_shape(Path(tmp), f"thick {name}", *sizes, category=cat) for name, sizes, cat in cases]
+        objects += [o for o in shape_objects(Path(tmp)) if o.name in GUARDS]
+        names += [o.name for o in objects[len(cases) :]]
+        table: dict[str, list[int]] = {}
+        done: dict[tuple[int, tuple], int] = {}  # (shape, candidate order) -> successful trials
+        reran = {}
+        for name, (thick, below) in CANDIDATES.items():
+            rules = PlacementRules(thick_box_sphere=thick, thick_box_sphere_below=below)
+            keys = [(k, order(o, rules)) for k, o in enumerate(objects)]
+            todo = [key for key in keys if key not in done]
+            reran[name] = len(todo)
+            if todo:
+                part = score([objects[k] for k, _ in todo], {name: rules}, args.workers)[name]
+                done.update(zip(todo, part, strict=True))
+            table[name] = [done[key] for key in keys]
+            print(f"{name}: {sum(table[name])} of {5 * len(keys)} ({len(todo)} shapes run)", file=sys.stderr,
+                  flush=True)  # fmt: skip
+    wall = time.perf_counter() - start
+    lines = [
+        "# When a thick flat object is taken from above by the power sphere: synthetic thick flat shapes",
+        "",
+        f"vmgrasp {vmgrasp.__version__}, MuJoCo {mujoco.__version__}; `python benchmarks/tune_thick_box.py "
+        f"--workers {args.workers}`, {wall:.0f} s. Shapes (length x width x thickness) generated by the script, "
+        "lying flat on the table (a user's mesh, as a box and as a tool: 400 and 1200 kg/m^3; friction 1.0), "
+        "each placed and planned once and executed at its nominal placement and 4 jittered ones (seed 0); "
+        "successful trials of 5 per shape, and shapes held (3 or more of 5); the last three are the pipeline "
+        "search's flat shapes. A candidate is `PlacementRules.thick_box_sphere`: the fit's sphere first for a "
+        "lying flat box at least that thick, when that sphere is smaller than `thick_box_sphere_below`. Shapes run "
+        "per candidate (the others' placement candidates are ordered as for an earlier candidate, whose trials "
+        "they share): " + ", ".join(f"{n} {k}" for n, k in reran.items()) + ".",
+        "",
+    ]
+    write_held_table(OUT, lines, "candidate", names, table, "shapes")
+
+
+if __name__ == "__main__":
+    main()
