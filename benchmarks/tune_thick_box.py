@@ -5,8 +5,8 @@ The fit calls an object with two dominant dimensions and a thin third a flat box
 computer mouse, a padlock, a clamp, a soap bar lying flat). The placement rule puts a flat
 box at a table's edge, its grasped end overhanging, and pinches that end, the thumb on top
 and the index under it: the pinch holds 0.3 kg of a 2 cm box at friction 0.7
-(benchmarks/results/payload.md), and a thick, heavy or rounded end leaves the object on
-the table. A person takes such an object from above with the whole hand.
+(benchmarks/results/payload.md), and it left the shipped mouse and large clamp, 3.7-3.9
+cm thick, on the table or let them slide out. A person takes such an object from above with the whole hand.
 ``PlacementRules.thick_box_sphere`` moves the fit's sphere ahead of a flat box lying flat
 at least that thick, when the sphere is graspable and smaller than
 ``thick_box_sphere_below``; each candidate is a thickness (0: off, the pinch first) and

@@ -226,9 +226,10 @@ class PlacementRules:
             fit's box thickness) is taken by the fit's sphere, from above as a ball on the
             table is, before its end is pinched, when that sphere is graspable (0: never):
             a person takes a computer mouse, a padlock or a clamp lying on a table with the
-            whole hand from above, and the lateral pinch, its thumb on top and its index
-            under the edge, lifts few flat objects thicker than 2.5-3 cm or heavier than
-            0.3 kg (benchmarks/results/payload.md). Chosen at stop 38 on generated thick
+            whole hand from above; the lateral pinch, its thumb on top and its index under
+            the edge, carries 0.3 kg of a matched 2 cm box at friction 0.7
+            (benchmarks/results/payload.md), and left the shipped mouse and large clamp,
+            3.7-3.9 cm thick, on the table or let them slide out. Chosen at stop 38 on generated thick
             flat shapes (benchmarks/tune_thick_box.py: 2.5 cm with ``thick_box_sphere_below``
             8 cm holds 24 of 35 shapes in 109 of 175 trials against 20 in 102 off; 3 cm 22
             in 105, 2 cm 104; any sphere 22 in 99) and on the objects' tuning subset (14 of
