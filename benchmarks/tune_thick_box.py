@@ -32,6 +32,7 @@ writes benchmarks/results/tuning/thick_box/scores.md.
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 import tempfile
 import time
@@ -43,7 +44,7 @@ from tune_large_sphere import score, write_held_table  # benchmarks/ is on the p
 from tune_pipeline import export_pieces, shape_objects, slug
 
 import vmgrasp
-from vmgrasp.objects import EverydayObject
+from vmgrasp.objects import EverydayObject, TemplateFit
 from vmgrasp.poses import Pose
 from vmgrasp.sweeps.placement import PlacementRules, placement_candidates
 
@@ -104,11 +105,16 @@ def thick_shape(folder: Path, name: str, shape: str, length: float, width: float
     return export_pieces(folder, slug(name), [mesh], category)
 
 
+@functools.cache
+def _fitted(obj: EverydayObject) -> tuple[TemplateFit, Pose]:
+    """``obj``'s fit and its pose on the table, once per shape (every candidate orders them)."""
+    return vmgrasp.fit_template(obj.mesh()), obj.real_object(Pose()).pose
+
+
 def order(obj: EverydayObject, rules: PlacementRules) -> tuple:
     """What the thick-box rule changes for ``obj``: its placement candidates' order (kinds and
     sizes). Two candidates that order them alike place, plan and execute alike."""
-    fit = vmgrasp.fit_template(obj.mesh())
-    pose = obj.real_object(Pose()).pose
+    fit, pose = _fitted(obj)
     return tuple((c.kind, c.derived_from, repr(c.sizes)) for c in placement_candidates(fit, pose, rules))
 
 

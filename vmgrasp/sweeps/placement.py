@@ -229,11 +229,11 @@ class PlacementRules:
             whole hand from above; the lateral pinch, its thumb on top and its index under
             the edge, carries 0.3 kg of a matched 2 cm box at friction 0.7
             (benchmarks/results/payload.md), and left the shipped mouse and large clamp,
-            3.7-3.9 cm thick, on the table or let them slide out. Chosen at stop 38 on generated thick
-            flat shapes (benchmarks/tune_thick_box.py: 2.5 cm with ``thick_box_sphere_below``
-            8 cm holds 24 of 35 shapes in 109 of 175 trials against 20 in 102 off; 3 cm 22
-            in 105, 2 cm 104; any sphere 22 in 99) and on the objects' tuning subset (14 of
-            20, 67 of 100 against 13, 63: the large clamp).
+            3.7-3.9 cm thick, on the table or let them slide out. Chosen at stop 38 on
+            generated thick flat shapes (benchmarks/tune_thick_box.py: 2.5 cm with
+            ``thick_box_sphere_below`` 8 cm holds 24 of 35 shapes in 109 of 175 trials
+            against 20 in 102 off; 3 cm 22 in 105, 2 cm 104; any sphere 22 in 99) and on
+            the objects' tuning subset (14 of 20, 67 of 100 against 13, 63: the large clamp).
         thick_box_sphere_below: [m] the thick-box rule takes only a fitted sphere smaller
             than this: a larger one is planned as a large ball is (tilted first, the
             registry's centre 8 cm along the fingers), and on generated shapes the 9 x 7 x
@@ -446,31 +446,24 @@ def placement_candidates(
         if c.graspable and (kind is None or c.kind == kind):
             out.append(c)
     wraps = [k for k, c in enumerate(out) if c.kind == "cylinder"]
-    if not wraps:
-        return _thick_box_sphere_first(out, object_pose, rules)
-    boxes = [k for k, c in enumerate(out) if c.kind == "box" and _wrapped_first(c, out[wraps[0]], object_pose, rules)]
-    if boxes and wraps[0] > boxes[0]:  # the fit's cylinder ahead of such a box
-        out.insert(boxes[0], out.pop(wraps[0]))
-    return _thick_box_sphere_first(out, object_pose, rules)
-
-
-def _thick_box_sphere_first(
-    out: list[TemplateCandidate], object_pose: Pose, rules: PlacementRules
-) -> list[TemplateCandidate]:
-    """``out`` with the fit's first sphere moved ahead of the first box lying flat at least
-    ``rules.thick_box_sphere`` thick (0: never), when that sphere is smaller than
-    ``rules.thick_box_sphere_below``: such a box is taken from above by the power sphere
-    before its end is pinched."""
-    if rules.thick_box_sphere <= 0:
-        return out
-    spheres = [k for k, c in enumerate(out) if c.kind == "sphere" and not c.derived_from
-               and c.sizes["diameter"] < rules.thick_box_sphere_below]  # fmt: skip
-    boxes = [k for k, c in enumerate(out) if c.kind == "box" and not _standing(c, object_pose, rules)
-             and c.sizes["thickness"] >= rules.thick_box_sphere]  # fmt: skip
-    if spheres and boxes and spheres[0] > boxes[0]:
-        out = list(out)
-        out.insert(boxes[0], out.pop(spheres[0]))
+    if wraps:  # the fit's cylinder ahead of a long flat box or a box standing on edge
+        wrap = out[wraps[0]]
+        boxes = [k for k, c in enumerate(out) if c.kind == "box" and _wrapped_first(c, wrap, object_pose, rules)]
+        _move_ahead(out, wraps, boxes)
+    if rules.thick_box_sphere > 0:  # the fit's sphere ahead of a thick flat box lying flat
+        spheres = [k for k, c in enumerate(out) if c.kind == "sphere" and not c.derived_from
+                   and c.sizes["diameter"] < rules.thick_box_sphere_below]  # fmt: skip
+        thick = [k for k, c in enumerate(out) if c.kind == "box" and not _standing(c, object_pose, rules)
+                 and c.sizes["thickness"] >= rules.thick_box_sphere]  # fmt: skip
+        _move_ahead(out, spheres, thick)
     return out
+
+
+def _move_ahead(out: list[TemplateCandidate], movers: list[int], blocked: list[int]) -> None:
+    """Move ``out``'s candidate at ``movers[0]`` to ``blocked[0]`` when it comes later (in place;
+    the indices are into ``out``; nothing when either is empty)."""
+    if movers and blocked and movers[0] > blocked[0]:
+        out.insert(blocked[0], out.pop(movers[0]))
 
 
 def _wrapped_first(
