@@ -98,6 +98,10 @@ where they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is
 STOP38_REPR = ", thick_box_sphere=0.0, thick_box_sphere_below=0.08"
 """The placement rule's stop-38 fields (a thick flat box taken from above by the power sphere)
 where they keep the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+STOP39_REPR = (", thick_box_sphere_least=0.0", ", section_width_share=0.0", ", section_far_share=0.0")
+"""The placement rule's stop-39 fields (the thick-box rule's sphere enlarged to a floor, the
+wrap's share of a flattened section's width) where they keep the earlier behaviour (left out
+of the key as ``STOP32_REPR`` is)."""
 
 
 STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
@@ -406,11 +410,11 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and
+    less ``STOP39_REPR``, ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and
     ``STOP32_REPR``) that keys its cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    for part in (STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR):
+    for part in (*STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR):
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

@@ -10,7 +10,9 @@ cm thick, on the table or let them slide out. A person takes such an object from
 ``PlacementRules.thick_box_sphere`` moves the fit's sphere ahead of a flat box lying flat
 at least that thick, when the sphere is graspable and smaller than
 ``thick_box_sphere_below``; each candidate is a thickness (0: off, the pinch first) and
-that diameter.
+that diameter, and (stop 39) ``thick_box_sphere_least``: a sphere smaller than that is
+enlarged to it (the shipped padlock's fitted sphere, 4.8 cm, is smaller than its 5.5 x 7.1
+cm footprint).
 
 The shapes are generated here (SHAPES: boxes, flattened ellipsoids and pucks 5.5-12 cm
 long and 2.5-4.5 cm thick, lying flat; a few near the sizes of shipped objects' fits, the
@@ -73,17 +75,22 @@ GUARDS = ("box_2x7x12cm_flat", "paddle_1.5x7x15cm_flat", "plate_with_block_12x7c
 """The pipeline search's flat shapes (benchmarks/tune_pipeline.py SHAPES, at their own
 categories): a plain box, a paddle and a plate with a block on it."""
 CANDIDATES = {
-    "off: the pinch first (before)": (0.0, 0.08),
-    "2.5 cm, any sphere": (0.025, 1.0),
-    "3 cm, any sphere": (0.03, 1.0),
-    "3.5 cm, any sphere": (0.035, 1.0),
-    "2.5 cm, sphere under 8 cm (chosen)": (0.025, 0.08),
-    "3 cm, sphere under 8 cm": (0.03, 0.08),
-    "2.5 cm, sphere under 7 cm": (0.025, 0.07),
-    "2.5 cm, sphere under 9 cm": (0.025, 0.09),
-    "2 cm, sphere under 8 cm": (0.02, 0.08),
+    "off: the pinch first (before)": (0.0, 0.08, 0.0),
+    "2.5 cm, any sphere": (0.025, 1.0, 0.0),
+    "3 cm, any sphere": (0.03, 1.0, 0.0),
+    "3.5 cm, any sphere": (0.035, 1.0, 0.0),
+    "2.5 cm, sphere under 8 cm (chosen)": (0.025, 0.08, 0.0),
+    "3 cm, sphere under 8 cm": (0.03, 0.08, 0.0),
+    "2.5 cm, sphere under 7 cm": (0.025, 0.07, 0.0),
+    "2.5 cm, sphere under 9 cm": (0.025, 0.09, 0.0),
+    "2 cm, sphere under 8 cm": (0.02, 0.08, 0.0),
+    "2.5 cm, sphere under 8 cm, at least 5 cm": (0.025, 0.08, 0.05),
+    "2.5 cm, sphere under 8 cm, at least 5.5 cm": (0.025, 0.08, 0.055),
+    "2.5 cm, sphere under 8 cm, at least 6 cm": (0.025, 0.08, 0.06),
+    "2.5 cm, sphere under 8 cm, at least 6.5 cm": (0.025, 0.08, 0.065),
 }
-"""Candidate ``PlacementRules.thick_box_sphere`` and ``thick_box_sphere_below`` [m] (0: off)."""
+"""Candidate ``PlacementRules.thick_box_sphere``, ``thick_box_sphere_below`` and
+``thick_box_sphere_least`` [m] (0: off; the last added at stop 39)."""
 CATEGORIES = ("box", "tool")
 """Each shape twice: as a packaged box (400 kg/m^3: a soap bar, a small carton) and as a
 tool (1200 kg/m^3: a padlock, a clamp), vmgrasp.objects.catalog.DENSITY."""
@@ -133,8 +140,9 @@ def main() -> None:
         table: dict[str, list[int]] = {}
         done: dict[tuple[int, tuple], int] = {}  # (shape, candidate order) -> successful trials
         reran = {}
-        for name, (thick, below) in CANDIDATES.items():
-            rules = PlacementRules(thick_box_sphere=thick, thick_box_sphere_below=below)
+        for name, (thick, below, least) in CANDIDATES.items():
+            rules = PlacementRules(thick_box_sphere=thick, thick_box_sphere_below=below,
+                                   thick_box_sphere_least=least)  # fmt: skip
             keys = [(k, order(o, rules)) for k, o in enumerate(objects)]
             todo = [key for key in keys if key not in done]
             reran[name] = len(todo)
@@ -154,7 +162,8 @@ def main() -> None:
         "each placed and planned once and executed at its nominal placement and 4 jittered ones (seed 0); "
         "successful trials of 5 per shape, and shapes held (3 or more of 5); the last three are the pipeline "
         "search's flat shapes. A candidate is `PlacementRules.thick_box_sphere`: the fit's sphere first for a "
-        "lying flat box at least that thick, when that sphere is smaller than `thick_box_sphere_below`. Shapes run "
+        "lying flat box at least that thick, when that sphere is smaller than `thick_box_sphere_below`, "
+        'enlarged to at least `thick_box_sphere_least` ("at least"; none if not named). Shapes run '
         "per candidate (the others' placement candidates are ordered as for an earlier candidate, whose trials "
         "they share): " + ", ".join(f"{n} {k}" for n, k in reran.items()) + ".",
         "",

@@ -641,3 +641,79 @@ def test_a_thick_flat_object_is_taken_from_above_by_the_sphere_and_lifted(tmp_pa
     assert first((0.10, 0.07, 0.02)) == "box"  # thinner than 2.5 cm: pinched
     assert first((0.09, 0.07, 0.04)) == "box"  # its 8.2 cm sphere would be planned as a large ball
     assert first((0.09, 0.07, 0.04), thick_box_sphere_below=0.09) == "sphere"
+
+
+def test_the_thick_box_rule_s_sphere_is_enlarged_to_its_floor_only_where_it_moves_it():
+    # the padlock's least-squares sphere (4.8 cm) is smaller than its 5.5 x 7.1 cm footprint;
+    # thick_box_sphere_least (off by default: not adopted at stop 39) enlarges it about its centre
+    padlock = vmgrasp.objects.load("ycb_padlock")
+    fit = vmgrasp.fit_template(padlock.mesh())
+    pose = padlock.real_object(Pose()).pose
+    today = placement_candidates(fit, pose, PlacementRules())
+    assert PlacementRules().thick_box_sphere_least == 0.0
+    assert today[0].kind == "sphere" and today[0].sizes["diameter"] == pytest.approx(0.0482, abs=5e-4)
+    grown = placement_candidates(fit, pose, PlacementRules(thick_box_sphere_least=0.055))
+    assert grown[0].sizes == {"diameter": 0.055} and grown[0].graspable
+    assert np.allclose(grown[0].pose.position, today[0].pose.position)
+    assert grown[0].reason.endswith("enlarged to 5.5 cm for a thick flat box (thick_box_sphere_least)")
+    assert [(c.kind, c.sizes) for c in grown[1:]] == [(c.kind, c.sizes) for c in today[1:]]
+    # a floor below the fit's sphere, or the thick-box rule off, leaves it as fitted
+    assert placement_candidates(fit, pose, PlacementRules(thick_box_sphere_least=0.04))[0].sizes == today[0].sizes
+    off = placement_candidates(fit, pose, PlacementRules(thick_box_sphere=0.0, thick_box_sphere_least=0.055))
+    assert off[0].kind == "box" and [c.sizes for c in off if c.kind == "sphere"] == [today[0].sizes]
+    # a ball the fit ranks a sphere first is not the rule's: never enlarged
+    golf = vmgrasp.objects.load("ycb_golf_ball")
+    ball = vmgrasp.fit_template(golf.mesh())
+    first = placement_candidates(ball, golf.real_object(Pose()).pose, PlacementRules(thick_box_sphere_least=0.065))[0]
+    assert first.kind == "sphere" and first.sizes["diameter"] < 0.045
+
+
+def test_a_flattened_upright_section_s_width_adds_its_share_to_the_wrap_s_diameter(tmp_path):
+    # an upright elliptic prism 8 x 5 cm is wrapped across its 5 cm depth; section_width_share
+    # (off by default: not adopted at stop 39) adds that share of the 3 cm excess width
+    from vmgrasp.sweeps.placement import place
+
+    def placed(width: float, depth: float, **rules) -> tuple[str, float]:
+        prism = trimesh.creation.cylinder(radius=0.5, height=0.15, sections=64)
+        prism.apply_scale((width, depth, 1.0))
+        prism.apply_translation((0.0, 0.0, 0.075))
+        obj = vmgrasp.objects.load(_export(prism, tmp_path / f"prism_{width}_{depth}.stl"))
+        p = place(vmgrasp.fit_template(obj.mesh()), obj.real_object(Pose()), rules=PlacementRules(**rules))
+        return p.approach, p.template.diameter
+
+    assert PlacementRules().section_width_share == 0.0
+    approach, today = placed(0.08, 0.05)
+    assert approach == "side" and today == pytest.approx(0.05, abs=1e-3)
+    assert placed(0.08, 0.05, section_width_share=0.5)[1] == pytest.approx(0.05 + 0.5 * 0.03, abs=1.5e-3)
+    assert placed(0.08, 0.05, section_width_share=1.0)[1] == pytest.approx(0.08, abs=1.5e-3)
+    # capped at the wrap's largest diameter; a round section's width is its depth: unchanged
+    assert placed(0.11, 0.06, section_width_share=1.0)[1] == vmgrasp.Cylinder.limits["diameter"][1]
+    assert placed(0.06, 0.06, section_width_share=0.5)[1] == pytest.approx(placed(0.06, 0.06)[1], abs=1e-4)
+
+
+def test_a_flattened_upright_section_s_wrap_moves_towards_its_fingers_by_its_share(tmp_path):
+    # a 7.5 x 5 cm prism wrapped across its 5 cm depth reaches 1.25 cm beyond the template's
+    # circle on the fingers' side; section_far_share (off by default: searched at stop 39, not
+    # adopted that stop) moves the wrap that share of it towards the fingers
+    from vmgrasp.sweeps.placement import _open_hand, place
+
+    def placed(width: float, depth: float, share: float):
+        prism = trimesh.creation.cylinder(radius=0.5, height=0.13, sections=64)
+        prism.apply_scale((width, depth, 1.0))
+        prism.apply_translation((0.0, 0.0, 0.065))
+        obj = vmgrasp.objects.load(_export(prism, tmp_path / f"prism_{width}_{depth}.stl"))
+        return place(vmgrasp.fit_template(obj.mesh()), obj.real_object(Pose()),
+                     rules=PlacementRules(section_far_share=share))  # fmt: skip
+
+    assert PlacementRules().section_far_share == 0.0
+    today, moved = placed(0.075, 0.05, 0.0), placed(0.075, 0.05, 0.5)
+    assert today.approach == moved.approach == "side"
+    assert moved.template.diameter == pytest.approx(today.template.diameter, abs=1e-9) == pytest.approx(0.05, abs=1e-3)
+    step = np.asarray(moved.template.pose.position) - np.asarray(today.template.pose.position)
+    assert np.linalg.norm(step) == pytest.approx(0.5 * (0.075 - 0.05) / 2, abs=1e-3)
+    fingers = _open_hand(moved.template, PlanSettings(), moved.pregrasp)[0].rotation[:, 2]
+    assert step @ fingers == pytest.approx(np.linalg.norm(step), abs=1e-4)  # along the open fingers
+    # a round section reaches no further than its circle: it stays (within the fit's 1-2 mm)
+    round_today, round_moved = placed(0.06, 0.06, 0.0), placed(0.06, 0.06, 0.5)
+    shift = np.asarray(round_moved.template.pose.position) - np.asarray(round_today.template.pose.position)
+    assert np.linalg.norm(shift) < 0.002

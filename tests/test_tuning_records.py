@@ -257,9 +257,9 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
 
 
 def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
-    """stop 38's candidates, run into benchmarks/results/tuning/objects_stop38/, keep their
-    folders' keys (the candidates run before the stop's default changed pin the earlier rule,
-    whose off values are left out of the key)."""
+    """stop 38's and stop 39's candidates, run into benchmarks/results/tuning/objects_stop38/ and
+    objects_stop39/, keep their folders' keys (the candidates run before the stop's default
+    changed pin the earlier rule, whose off values are left out of the key)."""
     import tomllib
 
     from vmgrasp.sweeps.object_run import Jitter
@@ -268,9 +268,12 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     search = _load_script("tune_objects")
     root = Path(__file__).resolve().parents[1]
     spec = tomllib.loads((root / "benchmarks" / "tuning" / "objects" / "placement.toml").read_text())
-    folders = {p.name for p in (root / "benchmarks" / "results" / "tuning" / "objects_stop38").iterdir() if p.is_dir()}
+    tuning = root / "benchmarks" / "results" / "tuning"
+    folders = {p.name for p in (tuning / "objects_stop38").iterdir() if p.is_dir()}
     assert len(folders) == 5 and any(f.startswith("chosen-") for f in folders)
-    for folder in folders:
+    stop39 = {p.name for p in (tuning / "objects_stop39").iterdir() if p.is_dir()}
+    assert len(stop39) == 11 and all("stop 39" in spec["candidate"][f.rsplit("-", 1)[0]]["note"] for f in stop39)
+    for folder in folders | stop39:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
         settings = PlanSettings(pregrasp=cand.get("pregrasp", {}), overrides=cand.get("params", {}))
@@ -509,8 +512,12 @@ def test_the_thick_box_search_chose_today_s_rule_and_its_shapes_are_as_declared(
     search = _load_script("tune_thick_box")
     today = PlacementRules()
     chosen = [v for k, v in search.CANDIDATES.items() if k.endswith("(chosen)")]
-    assert chosen == [(today.thick_box_sphere, today.thick_box_sphere_below)] == [(0.025, 0.08)]
+    assert chosen == [(today.thick_box_sphere, today.thick_box_sphere_below, today.thick_box_sphere_least)]
+    assert chosen == [(0.025, 0.08, 0.0)]
     assert search.CANDIDATES["off: the pinch first (before)"][0] == 0.0
+    floors = [v for k, v in search.CANDIDATES.items() if ", at least " in k]
+    assert [least for _, _, least in floors] == [0.05, 0.055, 0.06, 0.065]
+    assert all(v[:2] == chosen[0][:2] for v in floors)
     # the shapes are the script's own meshes, lying flat at their declared sizes
     puck = search.thick_shape(tmp_path, "puck", "puck", 0.065, 0.065, 0.03, "tool")
     assert puck.category == "tool" and puck.density == 1200.0
@@ -524,6 +531,34 @@ def test_the_thick_box_search_chose_today_s_rule_and_its_shapes_are_as_declared(
     off, on = PlacementRules(thick_box_sphere=0.0), PlacementRules()
     assert search.order(box, off)[0][0] == "box" and search.order(box, on)[0][0] == "sphere"
     assert search.order(box, PlacementRules(thick_box_sphere=0.035)) == search.order(box, off)
+    # its 6.3 cm sphere is enlarged only by a floor above it
+    assert search.order(box, PlacementRules(thick_box_sphere_least=0.06)) == search.order(box, on)
+    grown = search.order(box, PlacementRules(thick_box_sphere_least=0.065))[0]
+    assert grown == ("sphere", "", repr({"diameter": 0.065}))
     scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "thick_box"
+              / "scores.md").read_text()  # fmt: skip
+    assert all(f"| {name} |" in scores for name in search.CANDIDATES)
+
+
+def test_the_section_width_search_kept_today_s_wrap_diameter_and_its_shapes_are_as_declared(tmp_path):
+    from vmgrasp.objects import fit_template
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_section_width")
+    assert search.CANDIDATES["the depth alone (today)"] == {}
+    today = PlacementRules()
+    assert today.section_width_share == today.section_far_share == 0.0
+    widths = [c["section_width_share"] for c in search.CANDIDATES.values() if "section_width_share" in c]
+    fars = [c["section_far_share"] for c in search.CANDIDATES.values() if "section_far_share" in c]
+    assert widths == sorted(widths) and fars == sorted(fars) and len(widths) + len(fars) + 1 == len(search.CANDIDATES)
+    # the shapes are the script's own meshes, standing on the table at their declared sizes
+    bottle = search.upright_shape(tmp_path, "bottle", "ellipse", 0.08, 0.05, 0.15)
+    assert bottle.category == "bottle" and bottle.density == 700.0
+    assert bottle.mesh().bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    assert list(bottle.mesh().extents) == pytest.approx([0.08, 0.05, 0.15], abs=1e-3)
+    assert fit_template(bottle.mesh()).best.kind == "cylinder"
+    box = search.upright_shape(tmp_path, "box", "box", 0.09, 0.04, 0.17)
+    assert box.category == "box" and list(box.mesh().extents) == pytest.approx([0.09, 0.04, 0.17], abs=1e-9)
+    scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "section_width"
               / "scores.md").read_text()  # fmt: skip
     assert all(f"| {name} |" in scores for name in search.CANDIDATES)

@@ -150,6 +150,27 @@ class PlacementRules:
         diameter_along_approach: an upright cylinder's template diameter is at most the held
             part's depth along the approach (a flattened bottle approached across its thin
             direction is planned for that thickness: the grip closes across it).
+        section_width_share: [0, 1] with ``diameter_along_approach``, that share of the held
+            section's excess width across the approach over its depth is added to the
+            diameter, up to the wrap's largest (0: the depth alone): the fingers of a wrap
+            planned for a flattened bottle's 5.8 cm depth curl onto its 9.7 cm wide face
+            before the thumb arrives and push it 2-6 cm along the palm. Searched at stop 39
+            and not adopted: on generated flattened upright shapes
+            (benchmarks/tune_section_width.py) 0.15-0.25 hold 17 of 19 shapes in 78-80 of 95
+            trials against 16 in 82 (two standing boxes 2 -> 3 of 5, a 9.5 x 5 x 20 cm prism
+            3 -> 0-1, trials lost on others), 0.5 holds 11 in 53; no outcome on the objects'
+            tuning subset changes.
+        section_far_share: [0, 1] an upright cylinder's wrap is moved towards its fingers' side
+            by that share of how far the held section reaches beyond the template's circle
+            there (0: centred on the held part): the far end of a flattened bottle, wider
+            than the depth the wrap closes across, then lies where the fingers are planned
+            to curl round the circle, and the object nearer the palm's heel. Searched at
+            stop 39 (benchmarks/tune_section_width.py): 0.25 / 0.4 / 0.5 / 0.6 hold 17 of 19
+            generated upright shapes in 85 / 86 / 86 / 85 of 95 trials against 16 in 82
+            (0.75 and 1.0: 16 in 81 and 80), and 0.5 holds 14 of 20 subset objects in 68 of
+            100 trials against 14 in 67 (the ContactDB cup 4 -> 5); not adopted at that
+            stop only because it was searched last and the reruns of every placed batch
+            that adopting it takes did not fit in the session: the lead for the next.
         pinch_band: [m] if positive, a flat box is sized (thickness, mid-plane) from the
             object's hull surface within this of the grasped edge, where the pinch closes.
         thickest_end_first: try a flat box's ends in the order of that thickness, thickest first.
@@ -239,6 +260,17 @@ class PlacementRules:
             registry's centre 8 cm along the fingers), and on generated shapes the 9 x 7 x
             4 cm boxes, whose fitted sphere is 8.2 cm, are held by the pinch in 5 and 4 of
             5 trials and by that sphere in none.
+        thick_box_sphere_least: [m] the sphere the thick-box rule takes is at least this
+            across: a smaller fitted sphere is enlarged to it, about the same centre (0:
+            the fit's own). The fit's sphere is the least-squares sphere of the surface,
+            which for a small flat body (a padlock: 7.1 x 5.5 x 2.9 cm, sphere 4.8 cm) is
+            smaller than its footprint, and a sphere under ``ball_centre_below`` is planned
+            as a small ball, the fingers closing round a 4-5 cm ball on the object's top.
+            Searched at stop 39 and not adopted: on generated thick flat shapes
+            (benchmarks/tune_thick_box.py) 5 / 5.5 / 6 / 6.5 cm hold 24 / 23 / 24 / 23 of 35
+            shapes in 109 / 110 / 111 / 108 of 175 trials against 24 in 109, and on the
+            objects' tuning subset every floor holds 14 of 20 as today (the padlock 0, 2, 0
+            and 1 of 5 against 0).
         long_box_ratio: a flat box lying flat at least this many times as long as it is
             wide (rule 1) is taken by the fit's cylinder along its length, a handle
             wrapped at a table's edge as lying cylinders are, before its end is pinched,
@@ -279,6 +311,8 @@ class PlacementRules:
     axial_shifts: tuple[float, ...] = (0.0, 0.01, 0.02, 0.03)
     overhang: float = 0.045
     diameter_along_approach: bool = True
+    section_width_share: float = 0.0
+    section_far_share: float = 0.0
     box_long_sides_first: bool = False
     pinch_band: float = 0.015
     thickest_end_first: bool = True
@@ -300,6 +334,7 @@ class PlacementRules:
     jitter_thumb: float = 0.3
     thick_box_sphere: float = 0.025
     thick_box_sphere_below: float = 0.08
+    thick_box_sphere_least: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -438,7 +473,8 @@ def placement_candidates(
     (:func:`top_sphere`, when ``rules.top_sphere``) and the first cylinder moved ahead of a
     long flat box lying flat (``rules.long_box_ratio``) or of a box standing on edge
     (``rules.standing_box_wrap``), then the fit's sphere ahead of a thick flat box lying
-    flat (``rules.thick_box_sphere``); only ``kind`` if given."""
+    flat (``rules.thick_box_sphere``), enlarged to ``rules.thick_box_sphere_least``; only
+    ``kind`` if given."""
     out = []
     for c in fit.candidates:
         if not c.graspable and rules.top_sphere:
@@ -455,8 +491,19 @@ def placement_candidates(
                    and c.sizes["diameter"] < rules.thick_box_sphere_below]  # fmt: skip
         thick = [k for k, c in enumerate(out) if c.kind == "box" and not _standing(c, object_pose, rules)
                  and c.sizes["thickness"] >= rules.thick_box_sphere]  # fmt: skip
+        if spheres and thick and spheres[0] > thick[0]:
+            out[spheres[0]] = _at_least(out[spheres[0]], rules.thick_box_sphere_least)
         _move_ahead(out, spheres, thick)
     return out
+
+
+def _at_least(sphere: TemplateCandidate, diameter: float) -> TemplateCandidate:
+    """``sphere`` enlarged to ``diameter`` [m] about its centre when it is smaller (the
+    thick-box rule's ``thick_box_sphere_least``)."""
+    if sphere.sizes["diameter"] >= diameter:
+        return sphere
+    grown = f"; enlarged to {diameter * 100:.1f} cm for a thick flat box (thick_box_sphere_least)"
+    return dataclasses.replace(sphere, sizes={"diameter": diameter}, reason=sphere.reason + grown)
 
 
 def _move_ahead(out: list[TemplateCandidate], movers: list[int], blocked: list[int]) -> None:
@@ -680,10 +727,19 @@ def approaches(
                     sizes = {}
                     if rules.diameter_along_approach:
                         depth = float(np.ptp(band @ heading))  # the held part's depth along the approach
-                        lo = Cylinder.limits["diameter"][0]
-                        sizes = {"diameter": max(lo, min(template.diameter, depth))}
+                        lo, hi = Cylinder.limits["diameter"]
+                        diameter = min(template.diameter, depth)
+                        if rules.section_width_share > 0:  # towards the section's width across the approach
+                            width = float(np.ptp(band @ np.cross(axis, heading)))
+                            diameter = min(hi, diameter + rules.section_width_share * max(0.0, width - depth))
+                        sizes = {"diameter": max(lo, diameter)}
+                    at = centre + shift * axis
+                    if rules.section_far_share > 0:  # towards the fingers' side (the template's -y)
+                        fingers = -np.cross(axis, heading)
+                        radius = sizes.get("diameter", template.diameter) / 2
+                        at = at + rules.section_far_share * max(0.0, float(np.max(band @ fingers)) - radius) * fingers
                     yield (f"side, raised {shift * 100:g} cm" if shift else "side",
-                           _turned(template, _frame(heading, axis), centre + shift * axis, **sizes), None)  # fmt: skip
+                           _turned(template, _frame(heading, axis), at, **sizes), None)  # fmt: skip
         else:
             above = list(_lying_above(template, rules))
             use_edge = rules.lying_edge and com is not None and template.diameter < rules.lying_edge_diameter

@@ -1,0 +1,149 @@
+"""Choose the wrap's template diameter for a flattened upright object: synthetic flattened
+bottles and standing boxes, never a reported object.
+
+An upright cylinder is wrapped from the side, first across its section's thin direction
+(the palm on a flattened bottle's wide face), and its template diameter is the held part's
+depth along the approach (``PlacementRules.diameter_along_approach``): the grip closes
+across the thin direction. Along the fingers such a section is wider than that: the shipped
+mustard bottle is 5.8 cm deep and 9.7 cm wide, and the fingers, curling onto the 5.8 cm
+circle, meet its far end with their middle phalanges before the thumb arrives and push it
+2-6 cm along the palm towards the wrist (vmgrasp objects run's trials, traced). The
+candidate rule ``PlacementRules.section_width_share`` adds that share of the section's width
+across the approach beyond its depth to the diameter (up to the wrap's largest, 8.5 cm), so
+the fingers are planned round more of the section; the second, ``section_far_share``, keeps
+the diameter and moves the wrap towards its fingers' side by that share of how far the
+section reaches beyond the template's circle there, so the far end lies where the fingers
+curl and the object nearer the palm's heel.
+
+The shapes are generated here (SHAPES: upright elliptic prisms 7-10 cm wide and 4.5-6.5 cm
+deep, standing boxes 7-9.5 cm wide and 3-5 cm deep, and round cylinders as guards, whose
+diameter the rule leaves as it is), loaded as a user's mesh (a bottle's density, 700
+kg/m^3, or a packaged box's, 400; friction 1.0), each grasped as in ``vmgrasp objects
+run``: placed and planned once, then executed at the nominal placement and at 4 jittered
+ones (seed 0); a candidate's score is its successful trials, and a shape is held when 3 or
+more of its 5 succeed. The first run had the first ten shapes, the three round guards and
+four candidates (a quarter of the excess width held 12 against 10, 56 of 65 trials against
+55); the six shapes after
+the first four boxes and the shares between were added to tell that from noise, and with
+them no share of the width holds both more shapes and more trials than the depth alone.
+The second family was added after that: moved by 0.25-0.6 of the far end's excess, 17 shapes
+are held in 85-86 trials (against 16 in 82).
+
+    python benchmarks/tune_section_width.py [--workers 2]
+
+writes benchmarks/results/tuning/section_width/scores.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import trimesh
+from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path when this file is run as a script
+from tune_pipeline import export_pieces, slug
+
+import vmgrasp
+from vmgrasp.objects import EverydayObject
+from vmgrasp.sweeps.placement import PlacementRules
+
+SHAPES = (
+    # (shape, width, depth, height) [m], standing upright (width along x)
+    ("ellipse", 0.08, 0.05, 0.15),
+    ("ellipse", 0.09, 0.055, 0.17),
+    ("ellipse", 0.075, 0.05, 0.13),
+    ("ellipse", 0.10, 0.06, 0.18),
+    ("ellipse", 0.085, 0.065, 0.14),
+    ("ellipse", 0.07, 0.045, 0.12),
+    ("box", 0.09, 0.04, 0.17),
+    ("box", 0.08, 0.035, 0.15),
+    ("box", 0.085, 0.045, 0.16),
+    ("box", 0.07, 0.04, 0.12),
+    ("ellipse", 0.09, 0.06, 0.16),
+    ("ellipse", 0.08, 0.055, 0.12),
+    ("ellipse", 0.095, 0.05, 0.20),
+    ("box", 0.095, 0.045, 0.19),
+    ("box", 0.075, 0.03, 0.14),
+    ("box", 0.08, 0.05, 0.13),
+    ("round", 0.05, 0.05, 0.14),
+    ("round", 0.065, 0.065, 0.12),
+    ("round", 0.075, 0.075, 0.15),
+)
+"""The generated upright shapes: an elliptic prism (a flattened bottle), a box standing on
+its end (a sugar or a cereal box), a round cylinder (a guard: its width is its depth)."""
+CATEGORY = {"ellipse": "bottle", "box": "box", "round": "bottle"}
+"""Each shape's category (its density, vmgrasp.objects.catalog.DENSITY)."""
+CANDIDATES = {
+    "the depth alone (today)": {},
+    "0.1 of the excess width": {"section_width_share": 0.1},
+    "0.15 of the excess width": {"section_width_share": 0.15},
+    "0.2 of the excess width": {"section_width_share": 0.2},
+    "a quarter of the excess width": {"section_width_share": 0.25},
+    "0.3 of the excess width": {"section_width_share": 0.3},
+    "0.35 of the excess width": {"section_width_share": 0.35},
+    "half the excess width": {"section_width_share": 0.5},
+    "three quarters of the excess width": {"section_width_share": 0.75},
+    "moved a quarter of the far end's excess towards the fingers": {"section_far_share": 0.25},
+    "moved 0.4 of it": {"section_far_share": 0.4},
+    "moved half of it": {"section_far_share": 0.5},
+    "moved 0.6 of it": {"section_far_share": 0.6},
+    "moved three quarters of it": {"section_far_share": 0.75},
+    "moved all of it": {"section_far_share": 1.0},
+}
+"""Candidate ``PlacementRules`` fields (none: today's): ``section_width_share``, the share of
+the section's excess width added to the diameter, and (added with the first family's
+scores in hand) ``section_far_share``, the share of the far end's excess over the circle
+by which the wrap is moved towards its fingers' side."""
+OUT = Path(__file__).parent / "results" / "tuning" / "section_width" / "scores.md"
+
+
+def upright_shape(folder: Path, name: str, shape: str, width: float, depth: float, height: float) -> EverydayObject:
+    """A ``shape`` ``width`` x ``depth`` x ``height`` [m] standing on the table, as an OBJ in
+    ``folder``, of its CATEGORY."""
+    if shape == "box":
+        mesh = trimesh.creation.box((width, depth, height))
+    else:  # an elliptic (or round) prism: a cylinder scaled across
+        mesh = trimesh.creation.cylinder(radius=0.5, height=height, sections=64)
+        mesh.apply_scale((width, depth, 1.0))
+    mesh.apply_translation((0.0, 0.0, -mesh.bounds[0][2]))
+    return export_pieces(folder, slug(name), [mesh], CATEGORY[shape])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args()
+    start = time.perf_counter()
+    names = [f"{CATEGORY[s]} {s} {w * 100:g} x {d * 100:g} x {h * 100:g} cm" for s, w, d, h in SHAPES]
+    with tempfile.TemporaryDirectory(prefix="vmgrasp-section-") as tmp:
+        objects = [upright_shape(Path(tmp), name, *shape) for name, shape in zip(names, SHAPES, strict=True)]
+        for obj in objects:
+            assert np.isclose(obj.mesh().bounds[0][2], 0.0, atol=1e-9), obj.name
+        rules = {name: PlacementRules(**fields) for name, fields in CANDIDATES.items()}
+        table = score(objects, rules, args.workers)
+    wall = time.perf_counter() - start
+    print(f"{wall:.0f} s", file=sys.stderr)
+    lines = [
+        "# The wrap's template diameter for a flattened upright object: synthetic upright shapes",
+        "",
+        f"vmgrasp {vmgrasp.__version__}, MuJoCo {mujoco.__version__}; `python benchmarks/tune_section_width.py "
+        f"--workers {args.workers}`, {wall:.0f} s. Shapes (width x depth x height) generated by the script, "
+        "standing on the table (a user's mesh: elliptic prisms and round cylinders at a bottle's density, 700 "
+        "kg/m^3, boxes at a packaged box's, 400; friction 1.0), each placed and planned once and executed at its "
+        "nominal placement and 4 jittered ones (seed 0); successful trials of 5 per shape, and shapes held (3 or "
+        'more of 5); the round cylinders are guards. A candidate is `PlacementRules.section_width_share` ("of '
+        "the excess width\"): the share of the held section's width across the approach beyond its depth that is "
+        'added to the wrap\'s diameter, or `section_far_share` ("moved"): the share of how far the section '
+        "reaches beyond the template's circle on the fingers' side by which the wrap is moved towards it.",
+        "",
+    ]
+    write_held_table(OUT, lines, "candidate", names, table, "shapes")
+
+
+if __name__ == "__main__":
+    main()
