@@ -559,6 +559,10 @@ def test_the_section_width_search_kept_today_s_wrap_diameter_and_its_shapes_are_
     assert fit_template(bottle.mesh()).best.kind == "cylinder"
     box = search.upright_shape(tmp_path, "box", "box", 0.09, 0.04, 0.17)
     assert box.category == "box" and list(box.mesh().extents) == pytest.approx([0.09, 0.04, 0.17], abs=1e-9)
+    mug = search.upright_shape(tmp_path, "mug", "mug", 0.07, 0.07, 0.09)  # its handle reaches out along +x
+    assert mug.category == "mug" and mug.density == 1000.0 and len(mug.pieces) == 4
+    assert list(mug.mesh().extents) == pytest.approx([0.07 + search.HANDLE_REACH, 0.07, 0.09], abs=1e-3)
+    assert fit_template(mug.mesh()).best.kind == "cylinder"
     scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "section_width"
               / "scores.md").read_text()  # fmt: skip
     assert all(f"| {name} |" in scores for name in search.CANDIDATES)

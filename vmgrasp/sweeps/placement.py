@@ -155,20 +155,19 @@ class PlacementRules:
             diameter, up to the wrap's largest (0: the depth alone): the fingers of a wrap
             planned for a flattened bottle's 5.8 cm depth curl onto its 9.7 cm wide face
             before the thumb arrives and push it 2-6 cm along the palm. Searched at stop 39
-            and not adopted: on generated flattened upright shapes
-            (benchmarks/tune_section_width.py) 0.15-0.25 hold 17 of 19 shapes in 78-80 of 95
-            trials against 16 in 82 (two standing boxes 2 -> 3 of 5, a 9.5 x 5 x 20 cm prism
-            3 -> 0-1, trials lost on others), 0.5 holds 11 in 53; no outcome on the objects'
-            tuning subset changes.
+            and not adopted: on 22 generated upright shapes (benchmarks/tune_section_width.py)
+            0.15 and 0.2 hold 18 shapes in 85 and 82 of 110 trials against 18 in 89 today, a
+            quarter 17 in 80, 0.5 11 in 53; no outcome on the objects' tuning subset changes.
         section_far_share: [0, 1] an upright cylinder's wrap is moved towards its fingers' side
             by that share of how far the held section reaches beyond the template's circle
             there (0: centred on the held part): the far end of a flattened bottle, wider
             than the depth the wrap closes across, then lies where the fingers are planned
             to curl round the circle, and the object nearer the palm's heel. Searched at
-            stop 39 (benchmarks/tune_section_width.py): 0.25 / 0.4 / 0.5 / 0.6 hold 17 of 19
-            generated upright shapes in 85 / 86 / 86 / 85 of 95 trials against 16 in 82
-            (0.75 and 1.0: 16 in 81 and 80), and 0.5 holds 14 of 20 subset objects in 68 of
-            100 trials against 14 in 67 (the ContactDB cup 4 -> 5); not adopted at that
+            stop 39 (benchmarks/tune_section_width.py): 0.4 / 0.5 / 0.6 hold 19 of 22
+            generated upright shapes in 94 / 96 / 95 of 110 trials against 18 in 89 (0.25,
+            0.75, 1.0: 18 in 92, 91, 88; its three mugs, whose farthest point is the handle's,
+            7 -> 10 of 15 trials at 0.5), and 0.5 holds 14 of 20 subset objects in 68 of 100
+            trials against 14 in 67 (the ContactDB cup 4 -> 5); not adopted at that
             stop only because it was searched last and the reruns of every placed batch
             that adopting it takes did not fit in the session: the lead for the next.
         pinch_band: [m] if positive, a flat box is sized (thickness, mid-plane) from the
