@@ -668,17 +668,23 @@ def test_the_thick_box_rule_s_sphere_is_enlarged_to_its_floor_only_where_it_move
     assert first.kind == "sphere" and first.sizes["diameter"] < 0.045
 
 
+def _placed_prism(folder, width: float, depth: float, height: float, **rules):
+    """The placement of an upright elliptic prism ``width`` x ``depth`` x ``height`` [m] standing
+    on the table (a user's mesh in ``folder``), under today's rules with ``rules`` changed."""
+    from vmgrasp.sweeps.placement import place
+
+    prism = trimesh.creation.cylinder(radius=0.5, height=height, sections=64)
+    prism.apply_scale((width, depth, 1.0))
+    prism.apply_translation((0.0, 0.0, height / 2))
+    obj = vmgrasp.objects.load(_export(prism, folder / f"prism_{width}_{depth}_{height}.stl"))
+    return place(vmgrasp.fit_template(obj.mesh()), obj.real_object(Pose()), rules=PlacementRules(**rules))
+
+
 def test_a_flattened_upright_section_s_width_adds_its_share_to_the_wrap_s_diameter(tmp_path):
     # an upright elliptic prism 8 x 5 cm is wrapped across its 5 cm depth; section_width_share
     # (off by default: not adopted at stop 39) adds that share of the 3 cm excess width
-    from vmgrasp.sweeps.placement import place
-
     def placed(width: float, depth: float, **rules) -> tuple[str, float]:
-        prism = trimesh.creation.cylinder(radius=0.5, height=0.15, sections=64)
-        prism.apply_scale((width, depth, 1.0))
-        prism.apply_translation((0.0, 0.0, 0.075))
-        obj = vmgrasp.objects.load(_export(prism, tmp_path / f"prism_{width}_{depth}.stl"))
-        p = place(vmgrasp.fit_template(obj.mesh()), obj.real_object(Pose()), rules=PlacementRules(**rules))
+        p = _placed_prism(tmp_path, width, depth, 0.15, **rules)
         return p.approach, p.template.diameter
 
     assert PlacementRules().section_width_share == 0.0
@@ -695,15 +701,10 @@ def test_a_flattened_upright_section_s_wrap_moves_towards_its_fingers_by_its_sha
     # a 7.5 x 5 cm prism wrapped across its 5 cm depth reaches 1.25 cm beyond the template's
     # circle on the fingers' side; section_far_share (off by default: searched at stop 39, not
     # adopted that stop) moves the wrap that share of it towards the fingers
-    from vmgrasp.sweeps.placement import _open_hand, place
+    from vmgrasp.sweeps.placement import _open_hand
 
     def placed(width: float, depth: float, share: float):
-        prism = trimesh.creation.cylinder(radius=0.5, height=0.13, sections=64)
-        prism.apply_scale((width, depth, 1.0))
-        prism.apply_translation((0.0, 0.0, 0.065))
-        obj = vmgrasp.objects.load(_export(prism, tmp_path / f"prism_{width}_{depth}.stl"))
-        return place(vmgrasp.fit_template(obj.mesh()), obj.real_object(Pose()),
-                     rules=PlacementRules(section_far_share=share))  # fmt: skip
+        return _placed_prism(tmp_path, width, depth, 0.13, section_far_share=share)
 
     assert PlacementRules().section_far_share == 0.0
     today, moved = placed(0.075, 0.05, 0.0), placed(0.075, 0.05, 0.5)
