@@ -37,7 +37,8 @@ from pathlib import Path
 
 import mujoco
 import trimesh
-from tune_ball_pregrasp import ROUND, round_object  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP38_PINNED, STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from tune_ball_pregrasp import ROUND, round_object
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, shape_objects, slug
 
@@ -68,17 +69,13 @@ CANDIDATES = {
     "8 mm preferred": 0.008,
 }
 """Candidate ``PlacementRules.preferred_clearance`` [m]."""
-STOP38_PINNED = {"thick_box_sphere": 0.0}
-"""The placement rule before stop 38's thick flat box taken from above (benchmarks/
-tune_thick_box.py): every generated-shape search run before it pins it off, so that it
-reruns as recorded (this one, tune_jitter_clearance.py, tune_thumb_open.py and
-tune_long_box_span.py hold shapes whose placement candidates it reorders)."""
 PINNED = {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
-          "jitter_thumb": 0.0, **STOP38_PINNED}  # fmt: skip
+          "jitter_thumb": 0.0, **STOP38_PINNED, **STOP40_PINNED}  # fmt: skip
 """Rules pinned to what they were when the search was run (stop 34, before a box standing
 on edge and a long flat box were wrapped first: benchmarks/tune_standing_box.py,
 tune_long_box.py; before stop 37's open thumb turned out: tune_thumb_open.py; before stop
-38's thick flat box rule), so that it reruns as recorded."""
+38's thick flat box rule and stop 40's wrap moved for a flattened section: benchmarks/
+pinned.py), so that it reruns as recorded."""
 OUT = Path(__file__).parent / "results" / "tuning" / "clearance" / "scores.md"
 
 

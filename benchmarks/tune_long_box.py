@@ -36,7 +36,8 @@ from pathlib import Path
 
 import mujoco
 import trimesh
-from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, shape_objects, slug
 
 import vmgrasp
@@ -102,7 +103,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = {name: dataclasses.replace(PlacementRules(), long_box_ratio=r) for name, r in CANDIDATES.items()}
+    rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED), long_box_ratio=r)
+             for name, r in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     cases = [(f"{cat} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", (a, b, c), cat) for cat in CATEGORIES
              for a, b, c in BARS]  # fmt: skip

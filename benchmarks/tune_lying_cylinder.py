@@ -40,7 +40,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from tune_large_sphere import score  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from tune_large_sphere import score
 
 import vmgrasp
 from vmgrasp.atomic import write_text_atomic
@@ -92,7 +93,8 @@ def main() -> None:
     shapes = [(d, n) for d in DIAMETERS for n in LENGTHS]
     with tempfile.TemporaryDirectory(prefix="vmgrasp-cylinders-") as tmp:
         objects = [load(lying_cylinder(Path(tmp), d, n)) for d, n in shapes]
-        rules = {name: dataclasses.replace(PlacementRules(), **change) for name, change in CANDIDATES.items()}
+        rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED), **change)
+                 for name, change in CANDIDATES.items()}  # fmt: skip
         table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start
     by_d = [[k for k, (d, _) in enumerate(shapes) if d == dd] for dd in DIAMETERS]

@@ -116,9 +116,21 @@ off: the candidates compared before it keep their meaning (their repr is then ``
 left out of the key)."""
 
 
+STOP39_RULES = {"section_far_share": 0.0}
+"""The placement rule's stop-40 choice (an upright cylinder's wrap moved towards its fingers'
+side by half of how far its held section reaches beyond the template's circle there), off:
+the candidates compared before it keep their meaning (their repr is then ``STOP39_REPR``'s,
+left out of the key)."""
+
+
+def _before_stop40(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-40 wrap moved for a flattened section off."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP39_RULES))
+
+
 def _before_stop38(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the placement rule's stop-38 thick flat box rule off."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP37_RULES))
+    """``s`` with the placement rule's stop-38 thick flat box rule and stop-40 wrap move off."""
+    return _before_stop40(dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP37_RULES)))
 
 
 def _before_stop37(s: PipelineSettings) -> PipelineSettings:
@@ -294,7 +306,10 @@ CANDIDATES = {
         _before_stop38(PipelineSettings()),
     # stop 38: a flat box lying flat at least 2.5 cm thick taken by the fit's sphere (under 8 cm) from above
     # before its end is pinched (PlacementRules.thick_box_sphere; benchmarks/tune_thick_box.py)
-    "a thick flat box taken from above by the sphere (adopted)": PipelineSettings(),
+    "a thick flat box taken from above by the sphere (adopted at stop 38)": _before_stop40(PipelineSettings()),
+    # stop 40: an upright cylinder's wrap moved towards its fingers' side by half of how far its held section
+    # reaches beyond the template's circle there (PlacementRules.section_far_share; benchmarks/tune_section_width.py)
+    "the wrap moved towards its fingers for a flattened section (adopted)": PipelineSettings(),
 }
 
 

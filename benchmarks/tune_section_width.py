@@ -29,7 +29,9 @@ them no share of the width holds both more shapes and more trials than the depth
 The second family was added after that: moved by 0.25-0.6 of the far end's excess, 17 of
 the 19 shapes were held in 85-86 trials (against 16 in 82). The three mugs were added last,
 because that rule follows the section's farthest point, which on a mug is its handle's (the
-table as committed is of all 22).
+table as committed is of all 22). Stop 40 adopted the far share at 0.5 (19 of 22 shapes in
+96 of 110 trials against 18 in 89); every candidate here is over stop 39's rule, the far
+share off unless it sets it (``STOP40_PINNED``), so the search reruns as recorded.
 
     python benchmarks/tune_section_width.py [--workers 2]
 
@@ -47,7 +49,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, slug
 
 import vmgrasp
@@ -88,7 +91,7 @@ HANDLE_REACH = 0.025
 """[m] how far a mug's handle (a loop of 1 cm bars, 0.6 of the mug's height) reaches beyond its wall."""
 """Each shape's category (its density, vmgrasp.objects.catalog.DENSITY)."""
 CANDIDATES = {
-    "the depth alone (today)": {},
+    "the depth alone, centred (stop 39's rule)": {},
     "0.1 of the excess width": {"section_width_share": 0.1},
     "0.15 of the excess width": {"section_width_share": 0.15},
     "0.2 of the excess width": {"section_width_share": 0.2},
@@ -104,10 +107,11 @@ CANDIDATES = {
     "moved three quarters of it": {"section_far_share": 0.75},
     "moved all of it": {"section_far_share": 1.0},
 }
-"""Candidate ``PlacementRules`` fields (none: today's): ``section_width_share``, the share of
-the section's excess width added to the diameter, and (added with the first family's
-scores in hand) ``section_far_share``, the share of the far end's excess over the circle
-by which the wrap is moved towards its fingers' side."""
+"""Candidate ``PlacementRules`` fields over stop 39's rule (none: that rule):
+``section_width_share``, the share of the section's excess width added to the diameter, and
+(added with the first family's scores in hand) ``section_far_share``, the share of the far
+end's excess over the circle by which the wrap is moved towards its fingers' side (stop 40
+adopted "moved half of it")."""
 OUT = Path(__file__).parent / "results" / "tuning" / "section_width" / "scores.md"
 
 
@@ -143,7 +147,7 @@ def main() -> None:
         objects = [upright_shape(Path(tmp), name, *shape) for name, shape in zip(names, SHAPES, strict=True)]
         for obj in objects:
             assert np.isclose(obj.mesh().bounds[0][2], 0.0, atol=1e-9), obj.name
-        rules = {name: PlacementRules(**fields) for name, fields in CANDIDATES.items()}
+        rules = {name: PlacementRules(**{**STOP40_PINNED, **fields}) for name, fields in CANDIDATES.items()}
         table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start
     print(f"{wall:.0f} s", file=sys.stderr)

@@ -35,7 +35,8 @@ from pathlib import Path
 
 import mujoco
 import trimesh
-from tune_large_sphere import score  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from tune_large_sphere import score
 
 import vmgrasp
 from vmgrasp.atomic import write_text_atomic
@@ -96,7 +97,8 @@ def main() -> None:
     make = {"cylinder": upright_cylinder, "block": square_block}
     with tempfile.TemporaryDirectory(prefix="vmgrasp-cylinders-") as tmp:
         objects = [load(make[kind](Path(tmp), a, h)) for kind, a, h in shapes]
-        rules = {name: dataclasses.replace(PlacementRules(), **change) for name, change in CANDIDATES.items()}
+        rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED), **change)
+                 for name, change in CANDIDATES.items()}  # fmt: skip
         table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start
     n_cyl = sum(kind == "cylinder" for kind, _, _ in shapes)

@@ -35,14 +35,15 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from tune_clearance import upright_box  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from tune_clearance import upright_box
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, shape_objects, slug
 from tune_standing_box import STANDING
 
 import vmgrasp
 from vmgrasp.objects import EverydayObject
-from vmgrasp.sweeps.placement import PlanSettings
+from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
 
 TOOLS = {
     # name: (handle diameter, handle length, shaft diameter, shaft length) [m], lying along x
@@ -94,7 +95,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    cands = {name: PlanSettings(overrides={"medium_wrap": {"thumb_sync": v}}) for name, v in CANDIDATES.items()}
+    rules = PlacementRules(**STOP40_PINNED)  # before stop 40's wrap moved for a flattened section
+    cands = {name: (rules, PlanSettings(overrides={"medium_wrap": {"thumb_sync": v}}))
+             for name, v in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="vmgrasp-wrap-sync-") as tmp:
         folder = Path(tmp)

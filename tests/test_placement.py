@@ -478,8 +478,9 @@ def test_a_box_standing_on_edge_is_wrapped_from_the_side_and_lifted(tmp_path):
 def test_a_preferred_clearance_passes_over_narrow_approaches_and_falls_back_to_the_first_that_clears():
     obj = vmgrasp.objects.load("ycb_sugar_box")
     fit, real = vmgrasp.fit_template(obj.mesh()), obj.real_object()
-    # the nominal pose alone (the stop-37 open thumb, which turns this box's thumb out, off)
-    nominal = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_thumb": 0.0}
+    # the nominal pose alone (the stop-37 open thumb, which turns this box's thumb out, off), its
+    # wrap centred (stop 40's far share moves the first heading's wrap until it no longer clears)
+    nominal = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_thumb": 0.0, "section_far_share": 0.0}
     first = vmgrasp.place(fit, real, rules=PlacementRules(**nominal))
     assert first.clear and first.margin < 0.002 and first.tried == 1  # the first heading clears, narrowly
     wide = vmgrasp.place(fit, real, rules=PlacementRules(preferred_clearance=0.005, **nominal))
@@ -699,14 +700,14 @@ def test_a_flattened_upright_section_s_width_adds_its_share_to_the_wrap_s_diamet
 
 def test_a_flattened_upright_section_s_wrap_moves_towards_its_fingers_by_its_share(tmp_path):
     # a 7.5 x 5 cm prism wrapped across its 5 cm depth reaches 1.25 cm beyond the template's
-    # circle on the fingers' side; section_far_share (off by default: searched at stop 39, not
-    # adopted that stop) moves the wrap that share of it towards the fingers
+    # circle on the fingers' side; section_far_share (searched at stop 39, 0.5 adopted at stop
+    # 40) moves the wrap that share of it towards the fingers
     from vmgrasp.sweeps.placement import _open_hand
 
     def placed(width: float, depth: float, share: float):
         return _placed_prism(tmp_path, width, depth, 0.13, section_far_share=share)
 
-    assert PlacementRules().section_far_share == 0.0
+    assert PlacementRules().section_far_share == 0.5
     today, moved = placed(0.075, 0.05, 0.0), placed(0.075, 0.05, 0.5)
     assert today.approach == moved.approach == "side"
     assert moved.template.diameter == pytest.approx(today.template.diameter, abs=1e-9) == pytest.approx(0.05, abs=1e-3)
@@ -718,3 +719,19 @@ def test_a_flattened_upright_section_s_wrap_moves_towards_its_fingers_by_its_sha
     round_today, round_moved = placed(0.06, 0.06, 0.0), placed(0.06, 0.06, 0.5)
     shift = np.asarray(round_moved.template.pose.position) - np.asarray(round_today.template.pose.position)
     assert np.linalg.norm(shift) < 0.002
+
+
+def test_a_standing_box_is_lifted_with_its_wrap_moved_towards_the_fingers(tmp_path):
+    """A box 8.5 x 4.5 x 16 cm standing on its end (a user's mesh, one of the section search's
+    shapes), wrapped from the side: with stop 40's far share (0.5) it is lifted; wrapped
+    centred on its held part it falls from the hand (benchmarks/tune_section_width.py: 5 of 5
+    trials against 2)."""
+    box = trimesh.creation.box((0.085, 0.045, 0.16))
+    box.apply_translation((0.0, 0.0, 0.08))
+    path = _export(box, tmp_path / "standing_box.stl")
+    moved = vmgrasp.grasp_object(path)
+    assert moved.template.kind == "cylinder" and moved.placement.approach == "side"
+    assert moved.success, moved.outcome.reason
+    centred = vmgrasp.grasp_object(path, rules=PlacementRules(section_far_share=0.0))
+    assert centred.placement.approach == "side" and centred.template.sizes == moved.template.sizes
+    assert not centred.success and "rose -" in centred.outcome.reason

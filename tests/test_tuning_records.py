@@ -7,6 +7,7 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from vmgrasp import grasps
@@ -257,8 +258,8 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
 
 
 def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
-    """stop 38's and stop 39's candidates, run into benchmarks/results/tuning/objects_stop38/ and
-    objects_stop39/, keep their folders' keys (the candidates run before the stop's default
+    """stop 39's and stop 40's candidates, run into benchmarks/results/tuning/objects_stop39/ and
+    objects_stop40/, keep their folders' keys (the candidates run before the stop's default
     changed pin the earlier rule, whose off values are left out of the key)."""
     import tomllib
 
@@ -269,11 +270,14 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     root = Path(__file__).resolve().parents[1]
     spec = tomllib.loads((root / "benchmarks" / "tuning" / "objects" / "placement.toml").read_text())
     tuning = root / "benchmarks" / "results" / "tuning"
-    folders = {p.name for p in (tuning / "objects_stop38").iterdir() if p.is_dir()}
-    assert len(folders) == 5 and any(f.startswith("chosen-") for f in folders)
     stop39 = {p.name for p in (tuning / "objects_stop39").iterdir() if p.is_dir()}
     assert len(stop39) == 11 and all("stop 39" in spec["candidate"][f.rsplit("-", 1)[0]]["note"] for f in stop39)
-    for folder in folders | stop39:
+    stop40 = {p.name for p in (tuning / "objects_stop40").iterdir() if p.is_dir()}
+    assert {f.rsplit("-", 1)[0] for f in stop40} == {"chosen", "section_far_before"}
+    # the chosen of stop 40 is stop 39's far share at 0.5, the same rule and so the same key
+    assert {f.rsplit("-", 1)[1] for f in stop40 if f.startswith("chosen-")} == {
+        f.rsplit("-", 1)[1] for f in stop39 if f.startswith("section_far_50-")}
+    for folder in stop39 | stop40:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
         settings = PlanSettings(pregrasp=cand.get("pregrasp", {}), overrides=cand.get("params", {}))
@@ -353,9 +357,10 @@ def test_the_clearance_search_pins_the_rules_it_was_run_with_and_its_mugs_have_h
 
     search = _load_script("tune_clearance")
     assert search.CANDIDATES["first that clears (today)"] == PlacementRules().preferred_clearance == 0.0
-    # run before those rules (stop 34's wrapped boxes, stop 37's open thumb)
+    # run before those rules (stop 34's wrapped boxes, stop 37's open thumb, stop 38's thick flat
+    # box, stop 40's wrap moved for a flattened section)
     assert search.PINNED == {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
-                             "jitter_thumb": 0.0, "thick_box_sphere": 0.0}
+                             "jitter_thumb": 0.0, "thick_box_sphere": 0.0, "section_far_share": 0.0}
     mug = search.mug(tmp_path, "mug", 0.075, 0.09, 0.03)
     mesh = mug.mesh()
     assert len(mug.pieces) == 4 and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
@@ -465,7 +470,8 @@ def test_the_jitter_clearance_search_keeps_today_s_rule_on_the_clearance_search_
 
     search = _load_script("tune_jitter_clearance")
     # the search as it ran at stop 36: searching past, the registry's thumb; the stop-37 default does neither
-    assert search.PINNED == {"jitter_search": True, "jitter_thumb": 0.0, "thick_box_sphere": 0.0}
+    assert search.PINNED == {"jitter_search": True, "jitter_thumb": 0.0, "thick_box_sphere": 0.0,
+                             "section_far_share": 0.0}
     today = PlacementRules()
     assert not today.jitter_search and today.jitter_thumb > 0
     assert search.CANDIDATES["off: the nominal pose alone (stop 36)"] == (0, 0)
@@ -491,9 +497,9 @@ def test_the_thumb_open_search_chose_today_s_rule_and_its_before_is_the_rule_bef
 
     search = _load_script("tune_thumb_open")
     today = PlacementRules()
-    # run at stop 37, before stop 38's thick flat box rule, which it pins off
+    # run at stop 37, before stop 38's thick flat box rule and stop 40's wrap move, which it pins off
     assert search.CANDIDATES["0.3 rad further out where the corners need it (adopted)"] == dataclasses.replace(
-        today, thick_box_sphere=0.0)
+        today, thick_box_sphere=0.0, section_far_share=0.0)
     assert (today.jitter_shift, today.jitter_yaw) == (Jitter().shift, Jitter().yaw)
     assert (today.jitter_search, today.jitter_thumb) == (False, 0.3)
     before = search.CANDIDATES["the registry's (wrap THJ5 -0.7, sphere -0.4; before stop 37)"]
@@ -540,14 +546,16 @@ def test_the_thick_box_search_chose_today_s_rule_and_its_shapes_are_as_declared(
     assert all(f"| {name} |" in scores for name in search.CANDIDATES)
 
 
-def test_the_section_width_search_kept_today_s_wrap_diameter_and_its_shapes_are_as_declared(tmp_path):
+def test_the_section_width_search_chose_today_s_far_share_and_its_shapes_are_as_declared(tmp_path):
     from vmgrasp.objects import fit_template
     from vmgrasp.sweeps.placement import PlacementRules
 
     search = _load_script("tune_section_width")
-    assert search.CANDIDATES["the depth alone (today)"] == {}
+    assert search.CANDIDATES["the depth alone, centred (stop 39's rule)"] == {}
+    assert search.STOP40_PINNED == {"section_far_share": 0.0}  # under every candidate that does not set it
     today = PlacementRules()
-    assert today.section_width_share == today.section_far_share == 0.0
+    assert today.section_width_share == 0.0
+    assert today.section_far_share == search.CANDIDATES["moved half of it"]["section_far_share"] == 0.5
     widths = [c["section_width_share"] for c in search.CANDIDATES.values() if "section_width_share" in c]
     fars = [c["section_far_share"] for c in search.CANDIDATES.values() if "section_far_share" in c]
     assert widths == sorted(widths) and fars == sorted(fars) and len(widths) + len(fars) + 1 == len(search.CANDIDATES)
@@ -566,3 +574,25 @@ def test_the_section_width_search_kept_today_s_wrap_diameter_and_its_shapes_are_
     scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "section_width"
               / "scores.md").read_text()  # fmt: skip
     assert all(f"| {name} |" in scores for name in search.CANDIDATES)
+    # the adopted share holds the most trials among the candidates holding the most shapes
+    rows = {cells[0]: (int(cells[-2].split(" of ")[0]), int(cells[-1].split(" of ")[0]))
+            for line in scores.splitlines() if line.startswith("| ") and " of 22 |" in line
+            for cells in [[c.strip() for c in line.strip("|").split("|")]]}  # fmt: skip
+    assert set(rows) == set(search.CANDIDATES) and max(rows.values()) == rows["moved half of it"] == (19, 96)
+
+
+def test_placement_reach_finds_the_mustard_bottle_moved_to_its_next_heading_and_not_the_apple():
+    """Stop 40's far share, compared with it off: the mustard bottle's wrap across its 5.8 cm
+    depth, moved towards the fingers, no longer clears the open hand, and the next heading
+    (45 deg round, 6.8 cm across) is taken; the apple, a ball from above, is not reached."""
+    reach = _load_script("placement_reach")
+    found = reach.reach(["ycb_mustard_bottle", "ycb_apple"], {"section_far_share": 0.0})
+    assert [name for name, _, _ in found] == ["ycb_mustard_bottle"]
+    _, today, centred = found[0]
+    assert today.approach == centred.approach == "side"
+    assert centred.template.diameter == pytest.approx(0.058, abs=1e-3)
+    assert today.template.diameter == pytest.approx(0.068, abs=1e-3)
+    axis = np.asarray(today.template.pose.rotation)[:, 2]
+    turn = np.degrees(np.arccos(np.clip(np.asarray(today.template.pose.rotation)[:, 0]
+                                        @ np.asarray(centred.template.pose.rotation)[:, 0], -1, 1)))  # fmt: skip
+    assert abs(axis[2]) == pytest.approx(1.0, abs=1e-3) and turn == pytest.approx(45.0, abs=1.0)

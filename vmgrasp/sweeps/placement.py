@@ -36,7 +36,10 @@ object (no per-object table):
    * upright cylinder (axis within ``upright_angle`` of vertical): from the side, thumb
      up, first across the section's thin direction (the palm on a flattened bottle's
      wide face), then at the other headings; then the same with the grasp raised along
-     the axis in ``axial_shifts``, so the little finger clears the table;
+     the axis in ``axial_shifts``, so the little finger clears the table; each moved
+     towards its fingers' side by ``section_far_share`` of how far the held section
+     reaches beyond the template's circle there (a flattened section's far end where the
+     fingers curl);
    * lying cylinder: first, if thinner than ``lying_edge_diameter``, at a table's edge,
      one end overhanging it (a person slides a hammer or a pen to the edge, and the fingers
      curl under the handle where the table is not): the edge across the axis, the
@@ -167,9 +170,7 @@ class PlacementRules:
             generated upright shapes in 94 / 96 / 95 of 110 trials against 18 in 89 (0.25,
             0.75, 1.0: 18 in 92, 91, 88; its three mugs, whose farthest point is the handle's,
             7 -> 10 of 15 trials at 0.5), and 0.5 holds 14 of 20 subset objects in 68 of 100
-            trials against 14 in 67 (the ContactDB cup 4 -> 5); not adopted at that
-            stop only because it was searched last and the reruns of every placed batch
-            that adopting it takes did not fit in the session: the lead for the next.
+            trials against 14 in 67 (the ContactDB cup 4 -> 5). Adopted at stop 40: 0.5.
         pinch_band: [m] if positive, a flat box is sized (thickness, mid-plane) from the
             object's hull surface within this of the grasped edge, where the pinch closes.
         thickest_end_first: try a flat box's ends in the order of that thickness, thickest first.
@@ -311,7 +312,7 @@ class PlacementRules:
     overhang: float = 0.045
     diameter_along_approach: bool = True
     section_width_share: float = 0.0
-    section_far_share: float = 0.0
+    section_far_share: float = 0.5
     box_long_sides_first: bool = False
     pinch_band: float = 0.015
     thickest_end_first: bool = True

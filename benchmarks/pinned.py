@@ -1,0 +1,22 @@
+"""Placement-rule fields pinned to the values they had before a stop adopted a new one.
+
+A generated-shape search records its scores under the placement rule of the stop it ran
+at. When a later stop changes a default that moves or reorders that search's placements,
+the search pins the field back, so that it reruns as recorded (its committed scores.md
+stays the evidence of the choice it made). Each dict is merged into the search's rules
+(``dataclasses.replace(PlacementRules(), **pins)``).
+"""
+
+from __future__ import annotations
+
+STOP38_PINNED = {"thick_box_sphere": 0.0}
+"""Before stop 38's thick flat box taken from above (benchmarks/tune_thick_box.py): pinned
+by the searches holding shapes whose placement candidates it reorders (tune_clearance.py,
+tune_jitter_clearance.py, tune_thumb_open.py and tune_long_box_span.py)."""
+
+STOP40_PINNED = {"section_far_share": 0.0}
+"""Before stop 40's wrap moved towards its fingers' side for a flattened section
+(``PlacementRules.section_far_share`` 0.5, benchmarks/tune_section_width.py). It moves every
+upright cylinder's wrap whose held section reaches beyond the template's circle, a round
+can's by a fraction of a millimetre, so every generated-shape search run before it pins it
+off."""
