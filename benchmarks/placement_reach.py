@@ -54,6 +54,7 @@ def reach(objects: list[str], changes: dict) -> list[tuple[str, Placement | None
 
 
 def _line(p: Placement | None) -> str:
+    """A placement in one line: its template's kind, sizes and position [cm], its approach."""
     if p is None:
         return "none"
     t = p.template
