@@ -579,6 +579,18 @@ def test_the_section_width_search_chose_today_s_far_share_and_its_shapes_are_as_
             for line in scores.splitlines() if line.startswith("| ") and " of 22 |" in line
             for cells in [[c.strip() for c in line.strip("|").split("|")]]}  # fmt: skip
     assert set(rows) == set(search.CANDIDATES) and max(rows.values()) == rows["moved half of it"] == (19, 96)
+    # at a filled bottle's 1000 kg/m^3 every shape is heavier, and the adopted share holds fewer
+    # of its trials than the centred wrap (measured after adopting it: recorded, not tuned on)
+    heavy = search.at_density(bottle, 1000.0)
+    assert bottle.mass is None and heavy.density == pytest.approx(1000.0)
+    assert heavy.mass == pytest.approx(1000.0 * math.pi * 0.04 * 0.025 * 0.15, rel=0.01)  # the 8 x 5 x 15 cm prism
+    dense = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "section_width"
+             / "scores_density_1000.md").read_text()  # fmt: skip
+    assert "--density 1000" in dense and all(f"| {name} |" in dense for name in search.CANDIDATES)
+    trials = {cells[0]: int(cells[-1].split(" of ")[0])
+              for line in dense.splitlines() if line.startswith("| ") and " of 22 |" in line
+              for cells in [[c.strip() for c in line.strip("|").split("|")]]}  # fmt: skip
+    assert trials["moved half of it"] < trials["the depth alone, centred (stop 39's rule)"]
 
 
 def test_placement_reach_finds_the_mustard_bottle_moved_to_its_next_heading_and_not_the_apple():
