@@ -159,8 +159,9 @@ class PlacementRules:
             planned for a flattened bottle's 5.8 cm depth curl onto its 9.7 cm wide face
             before the thumb arrives and push it 2-6 cm along the palm. Searched at stop 39
             and not adopted: on 22 generated upright shapes (benchmarks/tune_section_width.py)
-            0.15 and 0.2 hold 18 shapes in 85 and 82 of 110 trials against 18 in 89 today, a
-            quarter 17 in 80, 0.5 11 in 53; no outcome on the objects' tuning subset changes.
+            0.15 and 0.2 hold 18 shapes in 85 and 82 of 110 trials against 18 in 89 with stop
+            39's rule (the depth alone, centred), a quarter 17 in 80, 0.5 11 in 53; no outcome
+            on the objects' tuning subset changes.
         section_far_share: [0, 1] an upright cylinder's wrap is moved towards its fingers' side
             by that share of how far the held section reaches beyond the template's circle
             there (0: centred on the held part): the far end of a flattened bottle, wider
@@ -720,24 +721,15 @@ def approaches(
             axis = axis if axis @ UP > 0 else -axis
             band = _held_band(points, centre, axis, template.height / 2)
             thin = _thin_direction(band, axis)
+            sides = [(heading, *_side_wrap(template, band, axis, heading, rules))
+                     for heading in _headings(rules.cylinder_headings, thin, axis)]  # fmt: skip
             for shift in rules.axial_shifts:
                 if shift > template.height / 2:
                     continue
-                for heading in _headings(rules.cylinder_headings, thin, axis):
-                    sizes = {}
-                    if rules.diameter_along_approach:
-                        depth = float(np.ptp(band @ heading))  # the held part's depth along the approach
-                        lo, hi = Cylinder.limits["diameter"]
-                        diameter = min(template.diameter, depth)
-                        if rules.section_width_share > 0:  # towards the section's width across the approach
-                            width = float(np.ptp(band @ np.cross(axis, heading)))
-                            diameter = min(hi, diameter + rules.section_width_share * max(0.0, width - depth))
-                        sizes = {"diameter": max(lo, diameter)}
+                for heading, sizes, move in sides:
                     at = centre + shift * axis
-                    if rules.section_far_share > 0:  # towards the fingers' side (the template's -y)
-                        fingers = -np.cross(axis, heading)
-                        radius = sizes.get("diameter", template.diameter) / 2
-                        at = at + rules.section_far_share * max(0.0, float(np.max(band @ fingers)) - radius) * fingers
+                    if move is not None:
+                        at = at + move
                     yield (f"side, raised {shift * 100:g} cm" if shift else "side",
                            _turned(template, _frame(heading, axis), at, **sizes), None)  # fmt: skip
         else:
@@ -786,6 +778,30 @@ def approaches(
                 z = sign * flat
                 y = -UP
                 yield "top edge", _turned(template, np.column_stack([np.cross(y, z), y, z])), None
+
+
+def _side_wrap(
+    template: Cylinder, band: np.ndarray, axis: np.ndarray, heading: np.ndarray, rules: PlacementRules
+) -> tuple[dict[str, float], np.ndarray | None]:
+    """An upright cylinder's side wrap at ``heading`` (the same at every axial shift): its
+    sizes (the diameter at most the held ``band``'s depth along the approach, with
+    ``rules.diameter_along_approach``, widened by ``section_width_share``) and its move [m]
+    towards the fingers' side (the template's -y) by ``section_far_share`` of how far the
+    band reaches beyond the template's circle there (None when that share is 0)."""
+    sizes = {}
+    if rules.diameter_along_approach:
+        depth = float(np.ptp(band @ heading))  # the held part's depth along the approach
+        lo, hi = Cylinder.limits["diameter"]
+        diameter = min(template.diameter, depth)
+        if rules.section_width_share > 0:  # towards the section's width across the approach
+            width = float(np.ptp(band @ np.cross(axis, heading)))
+            diameter = min(hi, diameter + rules.section_width_share * max(0.0, width - depth))
+        sizes = {"diameter": max(lo, diameter)}
+    if rules.section_far_share <= 0:
+        return sizes, None
+    fingers = -np.cross(axis, heading)
+    radius = sizes.get("diameter", template.diameter) / 2
+    return sizes, rules.section_far_share * max(0.0, float(np.max(band @ fingers)) - radius) * fingers
 
 
 def _open_hand(
