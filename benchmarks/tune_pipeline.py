@@ -4,11 +4,12 @@ The tuning objects are the everyday objects' tuning subset (vmgrasp.sweeps.objec
 less the paper set the pipeline reports on (vmgrasp.sweeps.pipeline_run.PAPER_SET); the trial
 seeds (100 to 104) are not the batch's. Each candidate is a change of PipelineSettings.
 
-    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...] [--set tuning|shapes] [--fresh]
+    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...] [--set tuning|shapes|thick] [--fresh]
 
 writes benchmarks/results/tuning/pipeline/scores.md (trials succeeded per candidate, and per object);
 ``--set shapes`` runs the synthetic SHAPES instead (round objects that are not balls, and guards)
-and writes scores_shapes.md.
+and writes scores_shapes.md; ``--set thick`` (stop 41) the thick flat shapes of
+benchmarks/tune_thick_box.py, each as a packaged box and as a tool, and writes scores_thick.md.
 Each finished trial is appended to trials.csv beside it, keyed by its candidate's settings and
 MuJoCo's version: an interrupted run resumes where it stopped, and a candidate whose settings
 changed is rerun. After a change of the code (not of the settings), rerun with ``--fresh``.
@@ -103,6 +104,10 @@ STOP39_REPR = (", thick_box_sphere_least=0.0", ", section_width_share=0.0", ", s
 wrap's share of a flattened section's width) where they keep the earlier behaviour (left out
 of the key as ``STOP32_REPR`` is)."""
 
+STOP40_REPR = ", sphere_span_cap=0.0"
+"""The cloud fit's stop-41 field (a seen sphere too wide for the cloud gives way to the fitted
+surface's) where it keeps the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+
 
 STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
 """The placement rule's stop-37 choice (the open thumb turned out where the perception error's
@@ -123,9 +128,21 @@ the candidates compared before it keep their meaning (their repr is then ``STOP3
 left out of the key)."""
 
 
+STOP40_FIT = {"sphere_span_cap": 0.0}
+"""The cloud fit's stop-41 choice (a seen sphere wider than twice the completed cloud's largest
+extent gives way to the height field's), off: the candidates compared before it keep their
+meaning (their repr is then ``STOP40_REPR``'s, left out of the key)."""
+
+
+def _before_stop41(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the cloud fit's stop-41 cap on a seen sphere off."""
+    return dataclasses.replace(s, fit=dataclasses.replace(s.fit, **STOP40_FIT))
+
+
 def _before_stop40(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the placement rule's stop-40 wrap moved for a flattened section off."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP39_RULES))
+    """``s`` with the placement rule's stop-40 wrap moved for a flattened section and the cloud
+    fit's stop-41 cap on a seen sphere off."""
+    return _before_stop41(dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP39_RULES)))
 
 
 def _before_stop38(s: PipelineSettings) -> PipelineSettings:
@@ -196,6 +213,12 @@ def _com(cell: float, margin: float) -> PipelineSettings:
 
 def _field_fit(cell: float) -> PipelineSettings:
     return _today(fit_surface="height_field", field_cell=cell)
+
+
+def _seen_sphere_cap(cap: float) -> PipelineSettings:
+    """Today's pipeline with the cloud fit's ``sphere_span_cap`` at ``cap``."""
+    s = PipelineSettings()
+    return dataclasses.replace(s, fit=dataclasses.replace(s.fit, sphere_span_cap=cap))
 
 
 CANDIDATES = {
@@ -309,7 +332,17 @@ CANDIDATES = {
     "a thick flat box taken from above by the sphere (adopted at stop 38)": _before_stop40(PipelineSettings()),
     # stop 40: an upright cylinder's wrap moved towards its fingers' side by half of how far its held section
     # reaches beyond the template's circle there (PlacementRules.section_far_share; benchmarks/tune_section_width.py)
-    "the wrap moved towards its fingers for a flattened section (adopted)": PipelineSettings(),
+    "the wrap moved towards its fingers for a flattened section (adopted at stop 40)": _before_stop41(
+        PipelineSettings()
+    ),
+    # stop 41: a sphere refitted to the seen points wider than N x the completed cloud's largest extent (a flat
+    # top's free sphere is metres wide) gives way to the sphere of the fitted surface (the height field's),
+    # so that the thick-box rule has the sphere the ground truth's fit gives it (CloudFitSettings.sphere_span_cap;
+    # 2 adopted: the most trials of the three sets together, 266 of 350 as with 1, and no set below the stop-40
+    # default, where 1 loses two trials of a spheroid among the shapes)
+    "a seen sphere over 1 x the cloud's extent gives way to the height field's": _seen_sphere_cap(1.0),
+    "a seen sphere over 1.5 x the cloud's extent gives way to the height field's": _seen_sphere_cap(1.5),
+    "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted)": PipelineSettings(),
 }
 
 
@@ -416,6 +449,32 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
     return out
 
 
+SETS = ("tuning", "shapes", "thick")
+"""The trial sets (``--set``)."""
+SET_TEXT = {
+    "tuning": ("the everyday objects' tuning subset less the paper set", "the tuning objects"),
+    "shapes": ("the synthetic SHAPES of this script, generated by it", "synthetic shapes"),
+    "thick": (
+        "the thick flat shapes of benchmarks/tune_thick_box.py, generated by it, each as a packaged box and as a tool",
+        "thick flat shapes",
+    ),
+}
+"""Per set: what its objects are, and the report's title."""
+
+
+def set_objects(which: str, folder: Path) -> list[EverydayObject | str]:
+    """The objects of a trial set (SETS), generated shapes as meshes in ``folder``."""
+    if which == "shapes":
+        return shape_objects(folder)
+    if which == "thick":  # (imported here: tune_thick_box imports this module)
+        from tune_thick_box import CATEGORIES, thick_shape
+        from tune_thick_box import SHAPES as THICK
+
+        return [thick_shape(folder, f"thick {cat} {shape} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", shape, a, b,
+                            c, cat) for cat in CATEGORIES for shape, a, b, c in THICK]  # fmt: skip
+    return objects()
+
+
 def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bool, str, str]:
     cand, obj, seed = args
     t = run_trial(obj, seed=seed, settings=CANDIDATES[cand])
@@ -425,11 +484,12 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP39_REPR``, ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and
-    ``STOP32_REPR``) that keys its cached trials."""
+    less ``STOP40_REPR``, ``STOP39_REPR``, ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``,
+    ``STOP33_REPR`` and ``STOP32_REPR``) that keys its cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    for part in (*STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR):
+    stops = (STOP40_REPR, *STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR)
+    for part in stops:
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -455,8 +515,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--only", nargs="*", help="candidate names to run (default: all)")
-    ap.add_argument("--set", choices=("tuning", "shapes"), default="tuning",
-                    help="the tuning objects (scores.md) or the synthetic SHAPES (scores_shapes.md)")  # fmt: skip
+    ap.add_argument("--set", choices=SETS, default="tuning",
+                    help="the tuning objects (scores.md), the synthetic SHAPES (scores_shapes.md) or the thick flat "
+                         "shapes of tune_thick_box.py (scores_thick.md)")  # fmt: skip
     ap.add_argument("--fresh", action="store_true", help="discard the finished trials of earlier runs")
     args = ap.parse_args()
     err = Console(stderr=True)
@@ -471,7 +532,7 @@ def main() -> None:
         cache.unlink(missing_ok=True)
     done = _cached(cache)
     with tempfile.TemporaryDirectory(prefix="vmgrasp-shapes-") as tmp:
-        objs = shape_objects(Path(tmp)) if args.set == "shapes" else objects()
+        objs = set_objects(args.set, Path(tmp))
         names = [o if isinstance(o, str) else o.name for o in objs]
         jobs = [(c, o, s) for c in cands for o, n in zip(objs, names, strict=True) for s in SEEDS
                 if (c, n, s) not in done]  # fmt: skip
@@ -492,10 +553,9 @@ def main() -> None:
     # the record: every candidate with all its trials done (the ones just run and those of earlier runs)
     cands = [c for c in CANDIDATES if all((c, n, s) in done for n in names for s in SEEDS)]
     rows = [done[(c, n, s)] for c in cands for n in names for s in SEEDS]
-    what = ("the synthetic SHAPES of this script, generated by it" if args.set == "shapes"
-            else "the everyday objects' tuning subset less the paper set")  # fmt: skip
+    what, title = SET_TEXT[args.set]
     lines = [
-        "# Pipeline perception choices, on " + ("synthetic shapes" if args.set == "shapes" else "the tuning objects"),
+        "# Pipeline perception choices, on " + title,
         "",
         f"Objects: {', '.join(names)} ({what}); "
         f"seeds {', '.join(map(str, SEEDS))}; {len(rows)} trials, {len(jobs)} of them run by the last invocation "
@@ -516,7 +576,7 @@ def main() -> None:
             stages = ",".join(sorted({r[4] for r in mine if not r[3]}))
             cells.append(f"{sum(r[3] for r in mine)}/{len(mine)} {mine[0][5]}" + (f" ({stages})" if stages else ""))
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
-    name = "scores_shapes.md" if args.set == "shapes" else "scores.md"
+    name = {"tuning": "scores.md", "shapes": "scores_shapes.md", "thick": "scores_thick.md"}[args.set]
     (OUT / name).write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -200,6 +200,42 @@ def test_fit_of_a_flat_box_seen_from_one_side():
     assert sorted([best.sizes["width"], best.sizes["length"]]) == pytest.approx([0.08, 0.12], abs=0.005)
 
 
+def test_a_seen_sphere_wider_than_the_object_gives_way_to_the_height_field_s():
+    """A 10 x 7 x 3.5 cm box lying flat, seen from one side with noise along the rays: the free
+    sphere through its top and near side comes out 28.7 cm wide, outside what the hand can
+    grasp, so the thick-box rule would have no sphere to take it from above. By default, wider
+    than twice the completed cloud's largest extent, it gives way to the height field's
+    least-squares sphere: 8.0 cm, near the 7.8 cm of the box mesh's own fit."""
+    import trimesh
+
+    from vmgrasp.objects import fit_template
+
+    rng = np.random.default_rng(5)
+    half = np.array([0.05, 0.035, 0.0175])
+    faces = []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            p = rng.uniform(-1, 1, (6000, 3)) * half
+            p[:, axis] = sign * half[axis]
+            n = np.zeros((6000, 3))
+            n[:, axis] = sign
+            faces.append((p + [0.0, 0.0, half[2]], n))
+    seg = segmentation_of(_noisy_along_rays(np.vstack([_seen(p, n) for p, n in faces]), rng))
+    free = fit_cloud(seg, settings=CloudFitSettings(sphere_span_cap=0.0), viewpoint=CAMERA).fit.candidate("sphere")
+    assert free.sizes["diameter"] > 0.2 and not free.graspable
+    capped = fit_cloud(seg, viewpoint=CAMERA).fit
+    assert CloudFitSettings().sphere_span_cap == 2.0
+    assert capped.best.kind == "box"  # the ranking is the hull's and the seen surface's, as before
+    sphere = capped.candidate("sphere")
+    assert sphere.graspable and "the fitted surface's sphere instead" in sphere.reason
+    mesh = trimesh.creation.box(2 * half)
+    mesh.apply_translation([0.0, 0.0, half[2]])
+    own = fit_template(mesh).candidate("sphere").sizes["diameter"]
+    assert sphere.sizes["diameter"] == pytest.approx(own, abs=0.006)
+    with pytest.raises(TemplateError, match="sphere_span_cap must be >= 0"):
+        CloudFitSettings(sphere_span_cap=-1.0)
+
+
 def _noisy_along_rays(points, rng, sigma=0.0015, camera=CAMERA):
     """A depth camera's error: along each point's ray from the camera."""
     rays = points - np.asarray(camera)

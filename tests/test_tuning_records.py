@@ -298,6 +298,38 @@ def test_every_pipeline_candidate_keys_the_trials_it_recorded():
     assert missing == []
 
 
+def test_the_pipeline_search_chose_today_s_seen_sphere_cap_on_its_three_sets(tmp_path):
+    """The committed scores of the seen-sphere cap (CloudFitSettings.sphere_span_cap, stop 41):
+    on the tuning objects, the generated shapes and the thick flat shapes together, today's cap
+    (2) has the most trials (tied with 1), and no set falls below the stop-40 default, where 1
+    does on the shapes; the thick set is tune_thick_box.py's shapes, as a box and as a tool."""
+    import re
+
+    from vmgrasp.perception.cloud_fit import CloudFitSettings
+
+    tp = _load_script("tune_pipeline")
+    assert CloudFitSettings().sphere_span_cap == 2.0
+    before = "the wrap moved towards its fingers for a flattened section (adopted at stop 40)"
+    caps = {
+        1.0: "a seen sphere over 1 x the cloud's extent gives way to the height field's",
+        1.5: "a seen sphere over 1.5 x the cloud's extent gives way to the height field's",
+        2.0: "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted)",
+    }
+    assert tp.CANDIDATES[caps[2.0]] == tp.PipelineSettings()
+    assert tp.CANDIDATES[before].fit.sphere_span_cap == 0.0
+    assert {cap: tp.CANDIDATES[name].fit.sphere_span_cap for cap, name in caps.items()} == {c: c for c in caps}
+    scores = {}
+    for name in ("scores.md", "scores_shapes.md", "scores_thick.md"):
+        text = (tp.OUT / name).read_text()
+        scores[name] = {m[1]: int(m[2]) for m in re.finditer(r"^\| (.+?) \| (\d+) of \d+ \|$", text, re.M)}
+    total = {n: sum(s[n] for s in scores.values()) for n in (before, *caps.values())}
+    assert total[caps[2.0]] == max(total.values()) > total[before]
+    assert all(s[caps[2.0]] >= s[before] for s in scores.values())
+    assert scores["scores_shapes.md"][caps[1.0]] < scores["scores_shapes.md"][before]
+    thick = tp.set_objects("thick", tmp_path)
+    assert len(thick) == 32 and {o.category for o in thick} == {"box", "tool"}
+
+
 def test_the_large_sphere_search_chooses_today_s_threshold_on_generated_balls(tmp_path):
     from vmgrasp.objects import fit_template, load
     from vmgrasp.sweeps.placement import PlacementRules

@@ -51,6 +51,17 @@ scene gives for free: the object stands on the table plane. In two steps:
    section caps a flattened bottle's circle. Chosen on the pipeline's tuning objects and on
    generated shapes (benchmarks/tune_pipeline.py: a generated hammer and T-handle 10 of 10
    against 0).
+2c. **A sphere no wider than the object.** The visible top of a flat object lies near a
+   plane, and a free sphere through it comes out metres wide (2064 m on the large clamp
+   seen from above, whose mesh fit's sphere is 7.2 cm): then the thick-box rule
+   (``PlacementRules.thick_box_sphere``) has no sphere to take from above where the ground
+   truth's fit has one, and the object is pinched at a table's edge. A refitted sphere
+   wider than ``sphere_span_cap`` times the completed cloud's largest extent gives way to
+   step 1's sphere on the height field (the least-squares sphere of the seen columns, the
+   mesh fit's rule: 7.1-10.6 cm over the large clamp's five trials, three under the
+   rule's 8 cm); the hull's, whose shadows fill the space under an open shape, is over
+   it in all five (9.3-9.6 cm). Chosen on the pipeline's tuning objects, its shapes and the
+   thick flat shapes of benchmarks/tune_thick_box.py (benchmarks/tune_pipeline.py).
 3. **A ball is a ball.** A graspable sphere that fits the visible points within
    ``sphere_rms`` (about the depth noise) goes first. The shadows give a ball's completed
    hull vertical walls below its equator, so the hull alone can rank a cylinder above it
@@ -182,6 +193,10 @@ class CloudFitSettings:
             diameter but at least the mesh fit's ``THIN_HANDLE`` (vmgrasp.objects.fit) is
             planned at that least diameter, as the mesh fit plans a thin handle (False: it
             is left at its refitted diameter, not graspable).
+        sphere_span_cap: a sphere refitted wider than this many times the completed cloud's
+            largest extent gives way to the first fit's sphere on the height field (on the
+            hull without the camera's position or the height field): step 2c of the module
+            docstring (0: never; chosen in benchmarks/tune_pipeline.py).
     """
 
     upright_angle: float = 30.0
@@ -210,6 +225,7 @@ class CloudFitSettings:
     visible_grazing: float = 75.0
     visible_floor: float = 0.005
     thin_handle: bool = True
+    sphere_span_cap: float = 2.0
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
@@ -222,6 +238,8 @@ class CloudFitSettings:
             raise TemplateError("cloud fit fit_surface 'both' needs visible_score: the seen surface picks between them")
         if not self.field_cell > 0:
             raise TemplateError(f"cloud fit field_cell must be positive, got {self.field_cell!r} m")
+        if not (np.isfinite(self.sphere_span_cap) and self.sphere_span_cap >= 0):
+            raise TemplateError(f"cloud fit sphere_span_cap must be >= 0 (0: off), got {self.sphere_span_cap!r}")
         if not np.isfinite(self.sphere_margin):
             raise TemplateError(f"cloud fit sphere_margin must be finite (negative: off), got {self.sphere_margin!r} m")
 
@@ -350,8 +368,8 @@ def _fit_pass(
             other = fits[1].candidate(c.kind)  # a lying handle beside its head: the better seen of the two stays
             if s.field_all_kinds or abs(other.pose.rotation[:, 2] @ seg.normal) < cos_up:
                 options.append(other)
-        options = [_refined(o, pts, completed, seg, s, view if o.kind in s.along_rays else None, camera, scale)
-                   for o in options]  # fmt: skip
+        options = [_refined(o, pts, completed, seg, s, view if o.kind in s.along_rays else None, camera, scale,
+                            (max(fit.extents), fits[-1].candidate("sphere"))) for o in options]  # fmt: skip
         refined.append(max(options, key=lambda o: o.score))
     if camera is not None:  # ranked by what the camera could see of each (step 2b); a forced kind stays first
         refined = rank(refined, kind)
@@ -395,10 +413,12 @@ def _refined(
     view: np.ndarray | None,
     camera: np.ndarray | None = None,
     scale: float = 0.0,
+    span: tuple[float, TemplateCandidate] | None = None,
 ) -> TemplateCandidate:
     """Step 2 (and 4 given the along-ray ``view`` [m]) for one candidate; given the ``camera``'s
     position [m], its score is what the camera could see of it (step 2b; ``scale`` [m]: the
-    completed cloud's size)."""
+    completed cloud's size; ``span``: its largest extent [m] and the sphere a refitted one too
+    wide for it gives way to, for ``s.sphere_span_cap``)."""
     rot = c.pose.rotation
     centre = np.asarray(c.pose.position, dtype=float)
     why = c.reason.split("; residual")[0] + "; refitted to the visible points"
@@ -407,6 +427,12 @@ def _refined(
         centre, radius = _fit_sphere(pts, centre, c.sizes["diameter"] / 2, s.loss_scale, rest)
         if view is not None:
             centre, radius, _ = _fit_along_rays(pts, _unit(pts - view), centre, radius, s, rest)
+        if span is not None and s.sphere_span_cap > 0 and 2 * radius > s.sphere_span_cap * span[0]:
+            why += (
+                f"; the seen points' sphere ({200 * radius:.3g} cm) is wider than {s.sphere_span_cap:g} x the "
+                f"completed cloud ({100 * span[0]:.3g} cm): the fitted surface's sphere instead"
+            )
+            centre, radius = np.asarray(span[1].pose.position, dtype=float), span[1].sizes["diameter"] / 2
         res = np.linalg.norm(pts - centre, axis=1) - radius
         sizes = {"diameter": 2 * radius}
     elif c.kind == "cylinder":
