@@ -51,6 +51,9 @@ def seen_pinch(obj, seed: int, surface: str) -> tuple[float, float] | None:
     """(seen thickness, true thickness) [m] of the pinch band of one trial's placement, or
     None when the placement is not a flat box at a table's edge."""
     s = dataclasses.replace(PipelineSettings(), seen_pinch_surface=surface)
+    # (the cloud fit's stop-41 cap on a seen sphere off: with it the thick-box rule takes some
+    # of these trials from above, and the record's trials are those pinched when it was measured)
+    s = dataclasses.replace(s, fit=dataclasses.replace(s.fit, sphere_span_cap=0.0))
     pose, _ = trial_pose(seed, None, s.shift)
     real = obj.real_object(pose, friction=s.friction)
     camera = dataclasses.replace(s.camera, target=(*s.segmentation.centre, 0.0))

@@ -362,6 +362,7 @@ def _fit_pass(
     scale = float(np.prod(fit.extents) ** (1 / 3))
     refined = []
     cos_up = np.cos(np.radians(s.upright_angle))
+    surface_sphere = fits[-1].candidate("sphere")  # what a seen sphere too wide for the cloud gives way to (2c)
     for c in fit.candidates:
         options = [c]
         if s.fit_surface == "both" and len(fits) > 1 and (s.field_all_kinds or c.kind == "cylinder"):
@@ -369,7 +370,7 @@ def _fit_pass(
             if s.field_all_kinds or abs(other.pose.rotation[:, 2] @ seg.normal) < cos_up:
                 options.append(other)
         options = [_refined(o, pts, completed, seg, s, view if o.kind in s.along_rays else None, camera, scale,
-                            (max(fit.extents), fits[-1].candidate("sphere"))) for o in options]  # fmt: skip
+                            max(fit.extents), surface_sphere) for o in options]  # fmt: skip
         refined.append(max(options, key=lambda o: o.score))
     if camera is not None:  # ranked by what the camera could see of each (step 2b); a forced kind stays first
         refined = rank(refined, kind)
@@ -413,12 +414,13 @@ def _refined(
     view: np.ndarray | None,
     camera: np.ndarray | None = None,
     scale: float = 0.0,
-    span: tuple[float, TemplateCandidate] | None = None,
+    span: float = 0.0,
+    surface_sphere: TemplateCandidate | None = None,
 ) -> TemplateCandidate:
     """Step 2 (and 4 given the along-ray ``view`` [m]) for one candidate; given the ``camera``'s
     position [m], its score is what the camera could see of it (step 2b; ``scale`` [m]: the
-    completed cloud's size; ``span``: its largest extent [m] and the sphere a refitted one too
-    wide for it gives way to, for ``s.sphere_span_cap``)."""
+    completed cloud's size; ``span`` [m]: its largest extent, and ``surface_sphere`` the sphere
+    that a refitted one wider than ``s.sphere_span_cap`` times it gives way to: step 2c)."""
     rot = c.pose.rotation
     centre = np.asarray(c.pose.position, dtype=float)
     why = c.reason.split("; residual")[0] + "; refitted to the visible points"
@@ -427,12 +429,12 @@ def _refined(
         centre, radius = _fit_sphere(pts, centre, c.sizes["diameter"] / 2, s.loss_scale, rest)
         if view is not None:
             centre, radius, _ = _fit_along_rays(pts, _unit(pts - view), centre, radius, s, rest)
-        if span is not None and s.sphere_span_cap > 0 and 2 * radius > s.sphere_span_cap * span[0]:
+        if surface_sphere is not None and s.sphere_span_cap > 0 and 2 * radius > s.sphere_span_cap * span:
             why += (
                 f"; the seen points' sphere ({200 * radius:.3g} cm) is wider than {s.sphere_span_cap:g} x the "
-                f"completed cloud ({100 * span[0]:.3g} cm): the fitted surface's sphere instead"
+                f"completed cloud ({100 * span:.3g} cm): the fitted surface's sphere instead"
             )
-            centre, radius = np.asarray(span[1].pose.position, dtype=float), span[1].sizes["diameter"] / 2
+            centre, radius = np.asarray(surface_sphere.pose.position, dtype=float), surface_sphere.sizes["diameter"] / 2
         res = np.linalg.norm(pts - centre, axis=1) - radius
         sizes = {"diameter": 2 * radius}
     elif c.kind == "cylinder":
