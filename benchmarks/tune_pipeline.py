@@ -107,6 +107,9 @@ of the key as ``STOP32_REPR`` is)."""
 STOP40_REPR = ", sphere_span_cap=0.0"
 """The cloud fit's stop-41 field (a seen sphere too wide for the cloud gives way to the fitted
 surface's) where it keeps the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+STOP41_REPR = ", wide_section_margin=0.0"
+"""The cloud fit's second stop-41 field (a seen section just over the wrap's largest diameter
+planned at it) where it keeps the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
 
 
 STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
@@ -213,6 +216,12 @@ def _com(cell: float, margin: float) -> PipelineSettings:
 
 def _field_fit(cell: float) -> PipelineSettings:
     return _today(fit_surface="height_field", field_cell=cell)
+
+
+def _wide_section(margin: float) -> PipelineSettings:
+    """Today's pipeline with the cloud fit's ``wide_section_margin`` at ``margin`` [m]."""
+    s = PipelineSettings()
+    return dataclasses.replace(s, fit=dataclasses.replace(s.fit, wide_section_margin=margin))
 
 
 def _seen_sphere_cap(cap: float) -> PipelineSettings:
@@ -343,6 +352,16 @@ CANDIDATES = {
     "a seen sphere over 1 x the cloud's extent gives way to the height field's": _seen_sphere_cap(1.0),
     "a seen sphere over 1.5 x the cloud's extent gives way to the height field's": _seen_sphere_cap(1.5),
     "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted)": PipelineSettings(),
+    # then (stop 41): a refitted cylinder up to N mm wider than the wrap's largest diameter (8.5 cm) planned at it,
+    # as a thin handle is planned at the least (one view's section is a few millimetres wide of the mesh fit's: the
+    # potted meat can's 8.5-8.7 cm where its mesh fit's is 7.8, which then fell to a 10-12 cm sphere). 5 mm held
+    # the most trials of the four sets, 283 of 400, against 281 without, 282 with 3 mm and 281 with 10 mm (which
+    # loses a generated 9.5 cm can among the shapes), but not adopted: on the reported whole set it also takes
+    # from the top-sphere rule the upright cups just over the limit (the ContactDB mug 5 -> 0), which no set here
+    # has: 254 of 385 against 256 (docs/decisions.md)
+    "a seen section up to 3 mm over the wrap's largest planned at it": _wide_section(0.003),
+    "a seen section up to 5 mm over the wrap's largest planned at it": _wide_section(0.005),
+    "a seen section up to 10 mm over the wrap's largest planned at it": _wide_section(0.01),
 }
 
 
@@ -449,7 +468,49 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
     return out
 
 
-SETS = ("tuning", "shapes", "thick")
+WIDE = {
+    # name: (shape, (length, width, height) [m] or (diameter, height), category): sections near the wrap's largest
+    # diameter (8.5 cm), a flattened can lying on its side (a potted meat can), an oval tin, round cans
+    "wide_box_10x5.5x8cm": ("box", (0.10, 0.055, 0.08), "can"),
+    "wide_box_11x6x8.5cm": ("box", (0.11, 0.06, 0.085), "can"),
+    "wide_box_9.5x6.5x8cm": ("box", (0.095, 0.065, 0.08), "box"),
+    "wide_box_10.5x5x7.5cm": ("box", (0.105, 0.05, 0.075), "box"),
+    "wide_oval_10x6x8cm": ("oval", (0.10, 0.06, 0.08), "can"),
+    "wide_oval_11x5.5x8.5cm": ("oval", (0.11, 0.055, 0.085), "can"),
+    "upright_can_8.2x11cm": ("upright", (0.082, 0.11), "can"),
+    "upright_can_8.4x10cm": ("upright", (0.084, 0.10), "can"),
+    "lying_can_8x11cm": ("lying", (0.08, 0.11), "can"),
+    "lying_can_8.4x12cm": ("lying", (0.084, 0.12), "can"),
+}
+"""Generated shapes whose section lies near the wrap's largest diameter (``--set wide``, stop 41):
+boxes and oval tins lying along x (length, width, height), round cans upright and lying."""
+
+
+def wide_objects(folder: Path) -> list[EverydayObject]:
+    """The WIDE shapes as meshes in ``folder`` (resting on z = 0, centred on the z axis)."""
+    import trimesh
+
+    out = []
+    for name, (shape, sizes, category) in WIDE.items():
+        if shape == "box":
+            mesh = trimesh.creation.box(extents=sizes)
+        elif shape == "oval":  # an elliptic cylinder along x: width across y, height along z
+            length, width, height = sizes
+            mesh = trimesh.creation.cylinder(radius=1.0, height=length, sections=64)
+            mesh.apply_scale((width / 2, height / 2, 1.0))
+            mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
+        else:
+            mesh = trimesh.creation.cylinder(radius=sizes[0] / 2, height=sizes[1], sections=64)
+            if shape == "lying":
+                mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
+        mesh.apply_translation([0.0, 0.0, -mesh.bounds[0, 2]])
+        path = folder / f"{slug(name)}.obj"
+        mesh.export(path)
+        out.append(EverydayObject(name=name, pieces=(path,), category=category, source="generated"))
+    return out
+
+
+SETS = ("tuning", "shapes", "thick", "wide")
 """The trial sets (``--set``)."""
 SET_TEXT = {
     "tuning": ("the everyday objects' tuning subset less the paper set", "the tuning objects"),
@@ -458,6 +519,7 @@ SET_TEXT = {
         "the thick flat shapes of benchmarks/tune_thick_box.py, generated by it, each as a packaged box and as a tool",
         "thick flat shapes",
     ),
+    "wide": ("the WIDE shapes of this script, generated by it: sections near the wrap's largest", "wide sections"),
 }
 """Per set: what its objects are, and the report's title."""
 
@@ -466,6 +528,8 @@ def set_objects(which: str, folder: Path) -> list[EverydayObject | str]:
     """The objects of a trial set (SETS), generated shapes as meshes in ``folder``."""
     if which == "shapes":
         return shape_objects(folder)
+    if which == "wide":
+        return wide_objects(folder)
     if which == "thick":  # (imported here: tune_thick_box imports this module)
         from tune_thick_box import CATEGORIES, thick_shape
         from tune_thick_box import SHAPES as THICK
@@ -484,11 +548,12 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP40_REPR``, ``STOP39_REPR``, ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``,
-    ``STOP33_REPR`` and ``STOP32_REPR``) that keys its cached trials."""
+    less ``STOP41_REPR``, ``STOP40_REPR``, ``STOP39_REPR``, ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``,
+    ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that keys its cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    stops = (STOP40_REPR, *STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR)
+    stops = (STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR,
+             STOP33_REPR, STOP32_REPR)  # fmt: skip
     for part in stops:
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -516,8 +581,9 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--only", nargs="*", help="candidate names to run (default: all)")
     ap.add_argument("--set", choices=SETS, default="tuning",
-                    help="the tuning objects (scores.md), the synthetic SHAPES (scores_shapes.md) or the thick flat "
-                         "shapes of tune_thick_box.py (scores_thick.md)")  # fmt: skip
+                    help="the tuning objects (scores.md), the synthetic SHAPES (scores_shapes.md), the thick flat "
+                         "shapes of tune_thick_box.py (scores_thick.md) or the WIDE sections "
+                         "(scores_wide.md)")  # fmt: skip
     ap.add_argument("--fresh", action="store_true", help="discard the finished trials of earlier runs")
     args = ap.parse_args()
     err = Console(stderr=True)
@@ -576,7 +642,8 @@ def main() -> None:
             stages = ",".join(sorted({r[4] for r in mine if not r[3]}))
             cells.append(f"{sum(r[3] for r in mine)}/{len(mine)} {mine[0][5]}" + (f" ({stages})" if stages else ""))
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
-    name = {"tuning": "scores.md", "shapes": "scores_shapes.md", "thick": "scores_thick.md"}[args.set]
+    name = {"tuning": "scores.md", "shapes": "scores_shapes.md", "thick": "scores_thick.md",
+            "wide": "scores_wide.md"}[args.set]  # fmt: skip
     (OUT / name).write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

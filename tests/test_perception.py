@@ -236,6 +236,31 @@ def test_a_seen_sphere_wider_than_the_object_gives_way_to_the_height_field_s():
         CloudFitSettings(sphere_span_cap=-1.0)
 
 
+def test_a_seen_section_just_over_the_wrap_s_largest_is_planned_at_it():
+    """An upright 8.7 x 10 cm can seen from one side, noise along the rays: its section refits
+    to 8.7 cm, over the wrap's 8.5 cm, and is not graspable as by default (the option is off:
+    measured, not adopted); with ``wide_section_margin`` 5 mm it is planned at 8.5 cm, and the
+    reason says so."""
+    rng = np.random.default_rng(11)
+    r, h = 0.0435, 0.10
+    theta, z = rng.uniform(0, 2 * np.pi, 9000), rng.uniform(0, h, 9000)
+    wall = np.column_stack([r * np.cos(theta), r * np.sin(theta), z])
+    normals = np.column_stack([np.cos(theta), np.sin(theta), np.zeros_like(z)])
+    rho, phi = r * np.sqrt(rng.uniform(0, 1, 3000)), rng.uniform(0, 2 * np.pi, 3000)
+    top = np.column_stack([rho * np.cos(phi), rho * np.sin(phi), np.full(3000, h)])
+    seg = segmentation_of(_noisy_along_rays(np.vstack([_seen(wall, normals), top]), rng))
+    off = fit_cloud(seg, viewpoint=CAMERA).fit
+    assert CloudFitSettings().wide_section_margin == 0.0
+    assert off.candidate("cylinder").sizes["diameter"] == pytest.approx(2 * r, abs=0.001)
+    assert not off.candidate("cylinder").graspable
+    fit = fit_cloud(seg, settings=CloudFitSettings(wide_section_margin=0.005), viewpoint=CAMERA).fit
+    assert fit.best.kind == "cylinder" and fit.best.graspable
+    assert fit.best.sizes["diameter"] == 0.085
+    assert "a section 87.0 mm wide planned at the wrap's largest diameter" in fit.best.reason
+    with pytest.raises(TemplateError, match="wide_section_margin must be >= 0"):
+        CloudFitSettings(wide_section_margin=-0.001)
+
+
 def _noisy_along_rays(points, rng, sigma=0.0015, camera=CAMERA):
     """A depth camera's error: along each point's ray from the camera."""
     rays = points - np.asarray(camera)

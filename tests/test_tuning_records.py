@@ -330,6 +330,56 @@ def test_the_pipeline_search_chose_today_s_seen_sphere_cap_on_its_three_sets(tmp
     assert len(thick) == 32 and {o.category for o in thick} == {"box", "tool"}
 
 
+def test_the_pipeline_search_s_wide_section_was_measured_and_not_adopted(tmp_path):
+    """The wide section (CloudFitSettings.wide_section_margin, stop 41): over the pipeline
+    search's four sets 5 mm holds the most trials and 10 mm loses the shapes' 9.5 cm can, but
+    the whole set run with 5 mm (committed beside the scores) holds fewer trials than the
+    reported batch, the ContactDB mug lost, so it stays off; the wide set's shapes have the
+    declared sizes, their sections within 2 cm of the wrap's largest diameter."""
+    import re
+
+    import vmgrasp
+    from vmgrasp.perception.cloud_fit import CloudFitSettings
+
+    tp = _load_script("tune_pipeline")
+    assert CloudFitSettings().wide_section_margin == 0.0
+    today = "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted)"
+    margins = {
+        0.003: "a seen section up to 3 mm over the wrap's largest planned at it",
+        0.005: "a seen section up to 5 mm over the wrap's largest planned at it",
+        0.01: "a seen section up to 10 mm over the wrap's largest planned at it",
+    }
+    assert tp.CANDIDATES[today] == tp.PipelineSettings()
+    assert {m: tp.CANDIDATES[n].fit.wide_section_margin for m, n in margins.items()} == {m: m for m in margins}
+    scores = {}
+    for name in ("scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md"):
+        text = (tp.OUT / name).read_text()
+        scores[name] = {m[1]: int(m[2]) for m in re.finditer(r"^\| (.+?) \| (\d+) of \d+ \|$", text, re.M)}
+    total = {n: sum(s[n] for s in scores.values()) for n in (today, *margins.values())}
+    assert total[margins[0.005]] == max(total.values()) > total[today]
+    assert scores["scores_shapes.md"][margins[0.01]] < scores["scores_shapes.md"][today]
+
+    def held(path):
+        with path.open() as f:
+            rows = list(csv.DictReader(f))
+        return sum(r["success"] == "1" for r in rows), {r["trial_id"]: r for r in rows}
+
+    results = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+    with_margin, rows = held(tp.OUT / "wide_section_5mm_all" / "results.csv")
+    reported, base = held(results / "pipeline_all" / "results.csv")
+    assert with_margin < reported and set(rows) == set(base)
+    mug = [k for k in rows if k.startswith("cdb_mug/")]
+    assert sum(base[k]["success"] == "1" for k in mug) == 5 and all(rows[k]["success"] == "0" for k in mug)
+    wide = tp.set_objects("wide", tmp_path)
+    assert [o.name for o in wide] == list(tp.WIDE)
+    for obj in wide:
+        shape, sizes, _ = tp.WIDE[obj.name]
+        extents = sorted(obj.mesh().extents)
+        assert extents == pytest.approx(sorted(sizes if len(sizes) == 3 else (sizes[0], sizes[0], sizes[1])), abs=1e-3)
+        cylinder = vmgrasp.fit_template(obj.mesh()).candidate("cylinder")
+        assert abs(cylinder.sizes["diameter"] - 0.085) < 0.02
+
+
 def test_the_large_sphere_search_chooses_today_s_threshold_on_generated_balls(tmp_path):
     from vmgrasp.objects import fit_template, load
     from vmgrasp.sweeps.placement import PlacementRules

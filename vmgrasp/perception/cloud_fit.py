@@ -27,7 +27,13 @@ scene gives for free: the object stands on the table plane. In two steps:
      pull it in. Where that circle is wider than the hull's section, the hull's section
      stays: the circle through a flattened bottle's wide face is wider than the bottle is
      thick (the mustard bottle, 5.8 cm thick, fits 8-10 cm circles at some yaws), and the
-     hull, whose top is seen whole, is short only of the unseen back.
+     hull, whose top is seen whole, is short only of the unseen back. A section thinner
+     than the wrap's least diameter is planned at it (``thin_handle``). An option, measured
+     at stop 41 and not adopted: one up to ``wide_section_margin`` wider than the wrap's
+     largest is planned at that (one view's section comes out a few millimetres wide of the
+     mesh fit's: the potted meat can's 8.5-8.7 cm where the mesh fit's is 7.8, which then
+     falls to a 10-12 cm sphere); it also takes from the top-sphere rule the upright cups
+     whose section is just over the limit (benchmarks/tune_pipeline.py, docs/decisions.md).
    * sphere: centre and radius fitted to all points.
    * box: the hull's axes; its faces at the ``box_percentile`` and 100 - ``box_percentile``
      percentiles of the points and their shadows along each axis (a top face seen whole
@@ -197,6 +203,10 @@ class CloudFitSettings:
             largest extent gives way to the first fit's sphere on the height field (on the
             hull without the camera's position or the height field): step 2c of the module
             docstring (0: never; chosen in benchmarks/tune_pipeline.py).
+        wide_section_margin: [m] a cylinder refitted wider than the wrap's largest diameter
+            by at most this is planned at that diameter (0: off; measured, not adopted: step
+            2 of the module docstring): one view's section comes out a few millimetres wider
+            than the mesh fit's, and a can just under the limit otherwise falls to its sphere.
     """
 
     upright_angle: float = 30.0
@@ -226,6 +236,7 @@ class CloudFitSettings:
     visible_floor: float = 0.005
     thin_handle: bool = True
     sphere_span_cap: float = 2.0
+    wide_section_margin: float = 0.0
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
@@ -240,6 +251,9 @@ class CloudFitSettings:
             raise TemplateError(f"cloud fit field_cell must be positive, got {self.field_cell!r} m")
         if not (np.isfinite(self.sphere_span_cap) and self.sphere_span_cap >= 0):
             raise TemplateError(f"cloud fit sphere_span_cap must be >= 0 (0: off), got {self.sphere_span_cap!r}")
+        if not (np.isfinite(self.wide_section_margin) and self.wide_section_margin >= 0):
+            margin = self.wide_section_margin
+            raise TemplateError(f"cloud fit wide_section_margin must be >= 0 (0: off), got {margin!r} m")
         if not np.isfinite(self.sphere_margin):
             raise TemplateError(f"cloud fit sphere_margin must be finite (negative: off), got {self.sphere_margin!r} m")
 
@@ -487,10 +501,13 @@ def _refined(
         q = np.column_stack([radial - radius, np.abs(along) - half])  # distance to the capped cylinder
         res = (np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0))[np.abs(along) <= half]
         rot = np.column_stack([u, v, axis])
-        least = TEMPLATE_KINDS["cylinder"].limits["diameter"][0]
+        least, most = TEMPLATE_KINDS["cylinder"].limits["diameter"]
         if s.thin_handle and c.graspable and 0 < mesh_fit.THIN_HANDLE <= 2 * radius < least:
             why += f"; a thin handle ({2000 * radius:.1f} mm) planned at the wrap's smallest diameter"
             radius = least / 2
+        if s.wide_section_margin > 0 and most < 2 * radius <= most + s.wide_section_margin:
+            why += f"; a section {2000 * radius:.1f} mm wide planned at the wrap's largest diameter"
+            radius = most / 2
         sizes = {"diameter": 2 * radius, "height": c.sizes["height"]}
     else:
         # the hull's box has the noise's extremes in its extents: robust ones from the points and their shadows
