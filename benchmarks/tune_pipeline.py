@@ -357,8 +357,8 @@ CANDIDATES = {
     # potted meat can's 8.5-8.7 cm where its mesh fit's is 7.8, which then fell to a 10-12 cm sphere). 5 mm held
     # the most trials of the four sets, 283 of 400, against 281 without, 282 with 3 mm and 281 with 10 mm (which
     # loses a generated 9.5 cm can among the shapes), but not adopted: on the reported whole set it also takes
-    # from the top-sphere rule the upright cups just over the limit (the ContactDB mug 5 -> 0), which no set here
-    # has: 254 of 385 against 256 (docs/decisions.md)
+    # from the top-sphere rule the upright cups just over the limit (the ContactDB mug 5 -> 0; here only the
+    # tuning objects' cup, still held): 254 of 385 against 256 (docs/decisions.md)
     "a seen section up to 3 mm over the wrap's largest planned at it": _wide_section(0.003),
     "a seen section up to 5 mm over the wrap's largest planned at it": _wide_section(0.005),
     "a seen section up to 10 mm over the wrap's largest planned at it": _wide_section(0.01),
