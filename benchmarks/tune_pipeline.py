@@ -461,11 +461,16 @@ def shape_objects(folder: Path) -> list[EverydayObject]:
             mesh = trimesh.creation.cylinder(radius=sizes[0] / 2, height=sizes[1], sections=48)
             if shape == "rod":
                 mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
-        mesh.apply_translation([0.0, 0.0, -mesh.bounds[0, 2]])
-        path = folder / f"{name}.obj"
-        mesh.export(path)
-        out.append(EverydayObject(name=name, pieces=(path,), category=category, source="generated"))
+        out.append(_resting(folder, name, mesh, category))
     return out
+
+
+def _resting(folder: Path, name: str, mesh, category: str) -> EverydayObject:
+    """A generated one-piece object: ``mesh`` (trimesh) moved to rest on z = 0 and exported into ``folder``."""
+    mesh.apply_translation([0.0, 0.0, -mesh.bounds[0, 2]])
+    path = folder / f"{name}.obj"
+    mesh.export(path)
+    return EverydayObject(name=name, pieces=(path,), category=category, source="generated")
 
 
 WIDE = {
@@ -503,10 +508,7 @@ def wide_objects(folder: Path) -> list[EverydayObject]:
             mesh = trimesh.creation.cylinder(radius=sizes[0] / 2, height=sizes[1], sections=64)
             if shape == "lying":
                 mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
-        mesh.apply_translation([0.0, 0.0, -mesh.bounds[0, 2]])
-        path = folder / f"{slug(name)}.obj"
-        mesh.export(path)
-        out.append(EverydayObject(name=name, pieces=(path,), category=category, source="generated"))
+        out.append(_resting(folder, name, mesh, category))
     return out
 
 

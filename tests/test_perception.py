@@ -181,18 +181,24 @@ def test_fit_of_a_half_seen_sphere_on_the_table():
     np.testing.assert_allclose(best.pose.position, c, atol=0.003)
 
 
-def test_fit_of_a_flat_box_seen_from_one_side():
-    rng = np.random.default_rng(4)
-    half = np.array([0.06, 0.04, 0.0125])  # 12 x 8 x 2.5 cm lying flat, its centre 1.25 cm up
+def _lying_box_faces(rng, half, n):
+    """``n`` points and their normals on each of the six faces of a box of half-extents ``half``
+    [m] lying on the table z = 0, face by face."""
     faces = []
     for axis in range(3):
         for sign in (-1.0, 1.0):
-            p = rng.uniform(-1, 1, (5000, 3)) * half
+            p = rng.uniform(-1, 1, (n, 3)) * half
             p[:, axis] = sign * half[axis]
-            n = np.zeros((5000, 3))
-            n[:, axis] = sign
-            faces.append((p + [0.0, 0.0, half[2]], n))
-    pts = np.vstack([_seen(p, n) for p, n in faces])
+            normals = np.zeros((n, 3))
+            normals[:, axis] = sign
+            faces.append((p + [0.0, 0.0, half[2]], normals))
+    return faces
+
+
+def test_fit_of_a_flat_box_seen_from_one_side():
+    rng = np.random.default_rng(4)
+    half = np.array([0.06, 0.04, 0.0125])  # 12 x 8 x 2.5 cm lying flat, its centre 1.25 cm up
+    pts = np.vstack([_seen(p, n) for p, n in _lying_box_faces(rng, half, 5000)])
     pts = pts + rng.normal(0.0, 0.001, pts.shape)
     best = fit_cloud(segmentation_of(pts)).fit.best
     assert best.kind == "box"
@@ -212,14 +218,7 @@ def test_a_seen_sphere_wider_than_the_object_gives_way_to_the_height_field_s():
 
     rng = np.random.default_rng(5)
     half = np.array([0.05, 0.035, 0.0175])
-    faces = []
-    for axis in range(3):
-        for sign in (-1.0, 1.0):
-            p = rng.uniform(-1, 1, (6000, 3)) * half
-            p[:, axis] = sign * half[axis]
-            n = np.zeros((6000, 3))
-            n[:, axis] = sign
-            faces.append((p + [0.0, 0.0, half[2]], n))
+    faces = _lying_box_faces(rng, half, 6000)
     seg = segmentation_of(_noisy_along_rays(np.vstack([_seen(p, n) for p, n in faces]), rng))
     free = fit_cloud(seg, settings=CloudFitSettings(sphere_span_cap=0.0), viewpoint=CAMERA).fit.candidate("sphere")
     assert free.sizes["diameter"] > 0.2 and not free.graspable

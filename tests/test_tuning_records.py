@@ -298,13 +298,19 @@ def test_every_pipeline_candidate_keys_the_trials_it_recorded():
     assert missing == []
 
 
+def _pipeline_scores(tp, *names: str) -> dict[str, dict[str, int]]:
+    """Per committed scores file of the pipeline search: each candidate's trials succeeded."""
+    import re
+
+    pattern = re.compile(r"^\| (.+?) \| (\d+) of \d+ \|$", re.M)
+    return {name: {m[1]: int(m[2]) for m in pattern.finditer((tp.OUT / name).read_text())} for name in names}
+
+
 def test_the_pipeline_search_chose_today_s_seen_sphere_cap_on_its_three_sets(tmp_path):
     """The committed scores of the seen-sphere cap (CloudFitSettings.sphere_span_cap, stop 41):
     on the tuning objects, the generated shapes and the thick flat shapes together, today's cap
     (2) has the most trials (tied with 1), and no set falls below the stop-40 default, where 1
     does on the shapes; the thick set is tune_thick_box.py's shapes, as a box and as a tool."""
-    import re
-
     from vmgrasp.perception.cloud_fit import CloudFitSettings
 
     tp = _load_script("tune_pipeline")
@@ -318,10 +324,7 @@ def test_the_pipeline_search_chose_today_s_seen_sphere_cap_on_its_three_sets(tmp
     assert tp.CANDIDATES[caps[2.0]] == tp.PipelineSettings()
     assert tp.CANDIDATES[before].fit.sphere_span_cap == 0.0
     assert {cap: tp.CANDIDATES[name].fit.sphere_span_cap for cap, name in caps.items()} == {c: c for c in caps}
-    scores = {}
-    for name in ("scores.md", "scores_shapes.md", "scores_thick.md"):
-        text = (tp.OUT / name).read_text()
-        scores[name] = {m[1]: int(m[2]) for m in re.finditer(r"^\| (.+?) \| (\d+) of \d+ \|$", text, re.M)}
+    scores = _pipeline_scores(tp, "scores.md", "scores_shapes.md", "scores_thick.md")
     total = {n: sum(s[n] for s in scores.values()) for n in (before, *caps.values())}
     assert total[caps[2.0]] == max(total.values()) > total[before]
     assert all(s[caps[2.0]] >= s[before] for s in scores.values())
@@ -336,8 +339,6 @@ def test_the_pipeline_search_s_wide_section_was_measured_and_not_adopted(tmp_pat
     the whole set run with 5 mm (committed beside the scores) holds fewer trials than the
     reported batch, the ContactDB mug lost, so it stays off; the wide set's shapes have the
     declared sizes, their sections within 2 cm of the wrap's largest diameter."""
-    import re
-
     import vmgrasp
     from vmgrasp.perception.cloud_fit import CloudFitSettings
 
@@ -351,10 +352,7 @@ def test_the_pipeline_search_s_wide_section_was_measured_and_not_adopted(tmp_pat
     }
     assert tp.CANDIDATES[today] == tp.PipelineSettings()
     assert {m: tp.CANDIDATES[n].fit.wide_section_margin for m, n in margins.items()} == {m: m for m in margins}
-    scores = {}
-    for name in ("scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md"):
-        text = (tp.OUT / name).read_text()
-        scores[name] = {m[1]: int(m[2]) for m in re.finditer(r"^\| (.+?) \| (\d+) of \d+ \|$", text, re.M)}
+    scores = _pipeline_scores(tp, "scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md")
     total = {n: sum(s[n] for s in scores.values()) for n in (today, *margins.values())}
     assert total[margins[0.005]] == max(total.values()) > total[today]
     assert scores["scores_shapes.md"][margins[0.01]] < scores["scores_shapes.md"][today]
