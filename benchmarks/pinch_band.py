@@ -18,6 +18,7 @@ writes benchmarks/results/pinch_band.md.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import importlib.util
 import statistics
 import sys
@@ -39,6 +40,7 @@ HERE = Path(__file__).parent
 OUT = HERE / "results" / "pinch_band.md"
 
 
+@functools.cache
 def _search():
     spec = importlib.util.spec_from_file_location("tune_pipeline", HERE / "tune_pipeline.py")
     module = importlib.util.module_from_spec(spec)
@@ -50,10 +52,10 @@ def _search():
 def seen_pinch(obj, seed: int, surface: str) -> tuple[float, float] | None:
     """(seen thickness, true thickness) [m] of the pinch band of one trial's placement, or
     None when the placement is not a flat box at a table's edge."""
-    s = dataclasses.replace(PipelineSettings(), seen_pinch_surface=surface)
-    # (the cloud fit's stop-41 cap on a seen sphere off: with it the thick-box rule takes some
-    # of these trials from above, and the record's trials are those pinched when it was measured)
-    s = dataclasses.replace(s, fit=dataclasses.replace(s.fit, sphere_span_cap=0.0))
+    # (the cloud fit's stop-41 cap on a seen sphere and the stop-42 choices off: with the cap the
+    # thick-box rule takes some of these trials from above, and the record's trials are those
+    # pinched when it was measured)
+    s = dataclasses.replace(_search()._before_stop41(PipelineSettings()), seen_pinch_surface=surface)
     pose, _ = trial_pose(seed, None, s.shift)
     real = obj.real_object(pose, friction=s.friction)
     camera = dataclasses.replace(s.camera, target=(*s.segmentation.centre, 0.0))

@@ -4,12 +4,15 @@ The tuning objects are the everyday objects' tuning subset (vmgrasp.sweeps.objec
 less the paper set the pipeline reports on (vmgrasp.sweeps.pipeline_run.PAPER_SET); the trial
 seeds (100 to 104) are not the batch's. Each candidate is a change of PipelineSettings.
 
-    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...] [--set tuning|shapes|thick] [--fresh]
+    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...] [--set tuning|shapes|thick|wide|handles]
+        [--fresh]
 
 writes benchmarks/results/tuning/pipeline/scores.md (trials succeeded per candidate, and per object);
 ``--set shapes`` runs the synthetic SHAPES instead (round objects that are not balls, and guards)
 and writes scores_shapes.md; ``--set thick`` (stop 41) the thick flat shapes of
-benchmarks/tune_thick_box.py, each as a packaged box and as a tool, and writes scores_thick.md.
+benchmarks/tune_thick_box.py, each as a packaged box and as a tool, and writes scores_thick.md;
+``--set wide`` (stop 41) the WIDE sections near the wrap's largest diameter (scores_wide.md);
+``--set handles`` (stop 42) the lying screwdrivers of HANDLES (scores_handles.md).
 Each finished trial is appended to trials.csv beside it, keyed by its candidate's settings and
 MuJoCo's version: an interrupted run resumes where it stopped, and a candidate whose settings
 changed is rerun. After a change of the code (not of the settings), rerun with ``--fresh``.
@@ -40,6 +43,8 @@ from vmgrasp.sweeps.table import truncate_torn_tail
 
 SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
+ADOPTED = "a lying seen section up to 10 mm over the wrap's largest planned at it (adopted)"
+"""Today's defaults (stop 42), the candidate whose settings are ``PipelineSettings()``."""
 COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
 
@@ -110,6 +115,9 @@ surface's) where it keeps the earlier behaviour (left out of the key as ``STOP32
 STOP41_REPR = ", wide_section_margin=0.0"
 """The cloud fit's second stop-41 field (a seen section just over the wrap's largest diameter
 planned at it) where it keeps the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+STOP42_REPR = ", wide_section_upright=True"
+"""The cloud fit's stop-42 field (the wide section for a lying cylinder only) where it keeps the
+earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
 
 
 STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
@@ -137,9 +145,20 @@ extent gives way to the height field's), off: the candidates compared before it 
 meaning (their repr is then ``STOP40_REPR``'s, left out of the key)."""
 
 
+STOP41_FIT = {"wide_section_margin": 0.0, "wide_section_upright": True}
+"""The cloud fit's stop-42 choice (a lying seen section up to 10 mm over the wrap's largest
+diameter planned at it), off: the candidates compared before it keep their meaning (their repr
+is then ``STOP41_REPR``'s and ``STOP42_REPR``'s, left out of the key)."""
+
+
+def _before_stop42(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the cloud fit's stop-42 lying wide section off."""
+    return dataclasses.replace(s, fit=dataclasses.replace(s.fit, **STOP41_FIT))
+
+
 def _before_stop41(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the cloud fit's stop-41 cap on a seen sphere off."""
-    return dataclasses.replace(s, fit=dataclasses.replace(s.fit, **STOP40_FIT))
+    """``s`` with the cloud fit's stop-41 cap on a seen sphere and the stop-42 choices off."""
+    return _before_stop42(dataclasses.replace(s, fit=dataclasses.replace(s.fit, **STOP40_FIT)))
 
 
 def _before_stop40(s: PipelineSettings) -> PipelineSettings:
@@ -218,15 +237,22 @@ def _field_fit(cell: float) -> PipelineSettings:
     return _today(fit_surface="height_field", field_cell=cell)
 
 
-def _wide_section(margin: float) -> PipelineSettings:
-    """Today's pipeline with the cloud fit's ``wide_section_margin`` at ``margin`` [m]."""
-    s = PipelineSettings()
-    return dataclasses.replace(s, fit=dataclasses.replace(s.fit, wide_section_margin=margin))
+def _wide_section(margin: float, *, upright: bool = True) -> PipelineSettings:
+    """Stop 41's pipeline with the cloud fit's ``wide_section_margin`` at ``margin`` [m], for an
+    upright cylinder too or (``upright`` False) a lying one only."""
+    s = _before_stop42(PipelineSettings())
+    fit = dataclasses.replace(s.fit, wide_section_margin=margin, wide_section_upright=upright)
+    return dataclasses.replace(s, fit=fit)
+
+
+def _seen_com(fallbacks: tuple[float, ...]) -> PipelineSettings:
+    """Stop 41's pipeline with ``seen_com_fallbacks`` at ``fallbacks`` [m]."""
+    return dataclasses.replace(_before_stop42(PipelineSettings()), seen_com_fallbacks=fallbacks)
 
 
 def _seen_sphere_cap(cap: float) -> PipelineSettings:
-    """Today's pipeline with the cloud fit's ``sphere_span_cap`` at ``cap``."""
-    s = PipelineSettings()
+    """Stop 41's pipeline with the cloud fit's ``sphere_span_cap`` at ``cap``."""
+    s = _before_stop42(PipelineSettings())
     return dataclasses.replace(s, fit=dataclasses.replace(s.fit, sphere_span_cap=cap))
 
 
@@ -351,7 +377,9 @@ CANDIDATES = {
     # default, where 1 loses two trials of a spheroid among the shapes)
     "a seen sphere over 1 x the cloud's extent gives way to the height field's": _seen_sphere_cap(1.0),
     "a seen sphere over 1.5 x the cloud's extent gives way to the height field's": _seen_sphere_cap(1.5),
-    "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted)": PipelineSettings(),
+    "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted at stop 41)": _before_stop42(
+        PipelineSettings()
+    ),
     # then (stop 41): a refitted cylinder up to N mm wider than the wrap's largest diameter (8.5 cm) planned at it,
     # as a thin handle is planned at the least (one view's section is a few millimetres wide of the mesh fit's: the
     # potted meat can's 8.5-8.7 cm where its mesh fit's is 7.8, which then fell to a 10-12 cm sphere). 5 mm held
@@ -362,6 +390,19 @@ CANDIDATES = {
     "a seen section up to 3 mm over the wrap's largest planned at it": _wide_section(0.003),
     "a seen section up to 5 mm over the wrap's largest planned at it": _wide_section(0.005),
     "a seen section up to 10 mm over the wrap's largest planned at it": _wide_section(0.01),
+    # stop 42: the same for a lying cylinder only (CloudFitSettings.wide_section_upright False): an upright
+    # cup just over the limit stays with the top-sphere rule
+    "a lying seen section up to 5 mm over the wrap's largest planned at it": _wide_section(0.005, upright=False),
+    # (10 mm adopted: the most trials of the five sets, 318 of 440 against 313, and no set below stop 41's default;
+    # on the reported whole set it gains the potted meat can, 2 -> 5)
+    ADOPTED: PipelineSettings(),
+    # stop 42, measured and not adopted: a lying handle whose seen centre of mass cannot stay 3 cm behind a table's
+    # edge tried at 1.5 (or 2) cm before the everyday objects' 1 cm (PipelineSettings.seen_com_fallbacks; the new
+    # --set handles of lying screwdrivers): 1.5 cm holds one trial more there, 2 cm none, both tie on the other
+    # four sets; with the lying wide section, the camera's whole set holds 258 of 385 against its 259 alone
+    # (the flat screwdriver 1 -> 2, the ContactDB airplane and eyeglasses a trial each lost; docs/decisions.md)
+    "a seen centre of mass 1.5 cm behind the edge before 1 cm": _seen_com((0.015, 0.01)),
+    "a seen centre of mass 2 cm behind the edge before 1 cm": _seen_com((0.02, 0.01)),
 }
 
 
@@ -484,11 +525,14 @@ WIDE = {
     "wide_oval_11x5.5x8.5cm": ("oval", (0.11, 0.055, 0.085), "can"),
     "upright_can_8.2x11cm": ("upright", (0.082, 0.11), "can"),
     "upright_can_8.4x10cm": ("upright", (0.084, 0.10), "can"),
+    "upright_can_8.7x10cm": ("upright", (0.087, 0.10), "can"),
+    "upright_can_8.9x9cm": ("upright", (0.089, 0.09), "can"),
     "lying_can_8x11cm": ("lying", (0.08, 0.11), "can"),
     "lying_can_8.4x12cm": ("lying", (0.084, 0.12), "can"),
 }
 """Generated shapes whose section lies near the wrap's largest diameter (``--set wide``, stop 41):
-boxes and oval tins lying along x (length, width, height), round cans upright and lying."""
+boxes and oval tins lying along x (length, width, height), round cans upright and lying (the
+8.7 and 8.9 cm upright cans, just over the limit, added at stop 42)."""
 
 
 def wide_objects(folder: Path) -> list[EverydayObject]:
@@ -512,7 +556,39 @@ def wide_objects(folder: Path) -> list[EverydayObject]:
     return out
 
 
-SETS = ("tuning", "shapes", "thick", "wide")
+HANDLES = {
+    # name: ((handle diameter, handle length, shaft diameter, shaft length) [m]): a lying screwdriver, its handle
+    # and a thin shaft along x on one axis; it rests on its handle, the shaft in the air, and a height field of
+    # the seen cloud, filled from the table up, weighs the shaft's columns as if solid
+    "screwdriver_3.5x10+0.6x11cm": (0.035, 0.10, 0.006, 0.11),
+    "screwdriver_3x9+0.5x9cm": (0.03, 0.09, 0.005, 0.09),
+    "screwdriver_2.5x8+0.5x7cm": (0.025, 0.08, 0.005, 0.07),
+    "screwdriver_4x11+0.8x12cm": (0.04, 0.11, 0.008, 0.12),
+    "screwdriver_3x12+0.6x8cm": (0.03, 0.12, 0.006, 0.08),
+    "screwdriver_2.8x10+0.4x10cm": (0.028, 0.10, 0.004, 0.10),
+}
+"""Generated lying handles with a thin shaft (``--set handles``, stop 42)."""
+
+
+def handle_objects(folder: Path) -> list[EverydayObject]:
+    """The HANDLES as two convex pieces each in ``folder`` (the handle along -x, the shaft along
+    +x, overlapping it by 2 mm; resting on z = 0, the whole centred in x), tools."""
+    import trimesh
+
+    out = []
+    turn = trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0])
+    for name, (d, length, ds, shaft_length) in HANDLES.items():
+        handle = trimesh.creation.cylinder(radius=d / 2, height=length, sections=48, transform=turn)
+        shaft = trimesh.creation.cylinder(radius=ds / 2, height=shaft_length + 0.002, sections=24, transform=turn)
+        handle.apply_translation([-length / 2, 0.0, 0.0])
+        shaft.apply_translation([shaft_length / 2 - 0.001, 0.0, 0.0])
+        for part in (handle, shaft):
+            part.apply_translation([(length - shaft_length) / 2, 0.0, d / 2])
+        out.append(export_pieces(folder, name, (handle, shaft), "tool"))
+    return out
+
+
+SETS = ("tuning", "shapes", "thick", "wide", "handles")
 """The trial sets (``--set``)."""
 SET_TEXT = {
     "tuning": ("the everyday objects' tuning subset less the paper set", "the tuning objects"),
@@ -522,6 +598,7 @@ SET_TEXT = {
         "thick flat shapes",
     ),
     "wide": ("the WIDE shapes of this script, generated by it: sections near the wrap's largest", "wide sections"),
+    "handles": ("the HANDLES of this script, generated by it: lying screwdrivers", "lying screwdrivers"),
 }
 """Per set: what its objects are, and the report's title."""
 
@@ -532,6 +609,8 @@ def set_objects(which: str, folder: Path) -> list[EverydayObject | str]:
         return shape_objects(folder)
     if which == "wide":
         return wide_objects(folder)
+    if which == "handles":
+        return handle_objects(folder)
     if which == "thick":  # (imported here: tune_thick_box imports this module)
         from tune_thick_box import CATEGORIES, thick_shape
         from tune_thick_box import SHAPES as THICK
@@ -550,11 +629,12 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP41_REPR``, ``STOP40_REPR``, ``STOP39_REPR``, ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``,
-    ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that keys its cached trials."""
+    less ``STOP42_REPR``, ``STOP41_REPR``, ``STOP40_REPR``, ``STOP39_REPR``, ``STOP38_REPR``,
+    ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that
+    keys its cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    stops = (STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR,
+    stops = (STOP42_REPR, STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR,
              STOP33_REPR, STOP32_REPR)  # fmt: skip
     for part in stops:
         text = text.replace(part, "")
@@ -584,8 +664,8 @@ def main() -> None:
     ap.add_argument("--only", nargs="*", help="candidate names to run (default: all)")
     ap.add_argument("--set", choices=SETS, default="tuning",
                     help="the tuning objects (scores.md), the synthetic SHAPES (scores_shapes.md), the thick flat "
-                         "shapes of tune_thick_box.py (scores_thick.md) or the WIDE sections "
-                         "(scores_wide.md)")  # fmt: skip
+                         "shapes of tune_thick_box.py (scores_thick.md), the WIDE sections (scores_wide.md) "
+                         "or the lying HANDLES (scores_handles.md)")  # fmt: skip
     ap.add_argument("--fresh", action="store_true", help="discard the finished trials of earlier runs")
     args = ap.parse_args()
     err = Console(stderr=True)
@@ -645,7 +725,7 @@ def main() -> None:
             cells.append(f"{sum(r[3] for r in mine)}/{len(mine)} {mine[0][5]}" + (f" ({stages})" if stages else ""))
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
     name = {"tuning": "scores.md", "shapes": "scores_shapes.md", "thick": "scores_thick.md",
-            "wide": "scores_wide.md"}[args.set]  # fmt: skip
+            "wide": "scores_wide.md", "handles": "scores_handles.md"}[args.set]  # fmt: skip
     (OUT / name).write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

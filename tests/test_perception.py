@@ -235,11 +235,12 @@ def test_a_seen_sphere_wider_than_the_object_gives_way_to_the_height_field_s():
         CloudFitSettings(sphere_span_cap=-1.0)
 
 
-def test_a_seen_section_just_over_the_wrap_s_largest_is_planned_at_it():
+def test_an_upright_seen_section_just_over_the_wrap_s_largest_keeps_its_size():
     """An upright 8.7 x 10 cm can seen from one side, noise along the rays: its section refits
-    to 8.7 cm, over the wrap's 8.5 cm, and is not graspable as by default (the option is off:
-    measured, not adopted); with ``wide_section_margin`` 5 mm it is planned at 8.5 cm, and the
-    reason says so."""
+    to 8.7 cm, over the wrap's 8.5 cm, and by default stays so, not graspable (the wide section
+    is for a lying cylinder only: an upright cup just over the limit is left to the top-sphere
+    rule); with the margin for upright cans too (``wide_section_upright``, measured at stop 41
+    and not adopted) it is planned at 8.5 cm, and the reason says so."""
     rng = np.random.default_rng(11)
     r, h = 0.0435, 0.10
     theta, z = rng.uniform(0, 2 * np.pi, 9000), rng.uniform(0, h, 9000)
@@ -248,16 +249,37 @@ def test_a_seen_section_just_over_the_wrap_s_largest_is_planned_at_it():
     rho, phi = r * np.sqrt(rng.uniform(0, 1, 3000)), rng.uniform(0, 2 * np.pi, 3000)
     top = np.column_stack([rho * np.cos(phi), rho * np.sin(phi), np.full(3000, h)])
     seg = segmentation_of(_noisy_along_rays(np.vstack([_seen(wall, normals), top]), rng))
-    off = fit_cloud(seg, viewpoint=CAMERA).fit
-    assert CloudFitSettings().wide_section_margin == 0.0
-    assert off.candidate("cylinder").sizes["diameter"] == pytest.approx(2 * r, abs=0.001)
-    assert not off.candidate("cylinder").graspable
-    fit = fit_cloud(seg, settings=CloudFitSettings(wide_section_margin=0.005), viewpoint=CAMERA).fit
+    default = fit_cloud(seg, viewpoint=CAMERA).fit
+    assert (CloudFitSettings().wide_section_margin, CloudFitSettings().wide_section_upright) == (0.01, False)
+    assert default.candidate("cylinder").sizes["diameter"] == pytest.approx(2 * r, abs=0.001)
+    assert not default.candidate("cylinder").graspable
+    any_can = CloudFitSettings(wide_section_margin=0.005, wide_section_upright=True)
+    fit = fit_cloud(seg, settings=any_can, viewpoint=CAMERA).fit
     assert fit.best.kind == "cylinder" and fit.best.graspable
     assert fit.best.sizes["diameter"] == 0.085
     assert "a section 87.0 mm wide planned at the wrap's largest diameter" in fit.best.reason
     with pytest.raises(TemplateError, match="wide_section_margin must be >= 0"):
         CloudFitSettings(wide_section_margin=-0.001)
+
+
+def test_a_lying_seen_section_just_over_the_wrap_s_largest_is_planned_at_it():
+    """A lying 8.7 x 12 cm can (its axis along y, across the camera's view), seen from one side
+    with noise along the rays: its section refits to 8.7 cm, over the wrap's 8.5; by default
+    (``wide_section_margin`` 10 mm, a lying cylinder) it is planned at 8.5 cm, and without the
+    margin it is not graspable."""
+    rng = np.random.default_rng(12)
+    r, length = 0.0435, 0.12
+    theta, y = rng.uniform(0, 2 * np.pi, 12000), rng.uniform(-length / 2, length / 2, 12000)
+    wall = np.column_stack([r * np.cos(theta), y, r + r * np.sin(theta)])
+    normals = np.column_stack([np.cos(theta), np.zeros_like(y), np.sin(theta)])
+    seg = segmentation_of(_noisy_along_rays(_seen(wall, normals), rng))
+    off = fit_cloud(seg, settings=CloudFitSettings(wide_section_margin=0.0), viewpoint=CAMERA).fit
+    cylinder = off.candidate("cylinder")
+    assert abs(cylinder.pose.rotation[1, 2]) == pytest.approx(1.0, abs=1e-6)  # lying along y
+    assert cylinder.sizes["diameter"] == pytest.approx(2 * r, abs=0.001) and not cylinder.graspable
+    lying = fit_cloud(seg, viewpoint=CAMERA).fit.candidate("cylinder")
+    assert lying.graspable and lying.sizes["diameter"] == 0.085
+    assert "a section 87.0 mm wide planned at the wrap's largest diameter" in lying.reason
 
 
 def _noisy_along_rays(points, rng, sigma=0.0015, camera=CAMERA):

@@ -376,6 +376,21 @@ def test_a_short_handle_takes_a_smaller_mass_margin_when_the_larger_leaves_no_gr
     assert vmgrasp.grasp_object(path, rules=rules).success
 
 
+def test_a_handle_s_mass_margin_falls_back_in_order(tmp_path):
+    # margins 3 cm, then 1.5, then 1 (the camera's option measured at stop 42): a 2 cm rod 14 cm
+    # long has its grasp, 4.5 cm beyond the edge, 6 cm from the middle at 1.5 cm (inside its
+    # 7 cm half; at 3 cm 7.5, outside); an 11.5 cm one, 6 cm at 1.5 cm (outside its 5.75 cm
+    # half), takes 1 cm (5.5)
+    rules = PlacementRules(com_margin=0.03, com_margin_fallbacks=(0.015, 0.01))
+    for length, behind in ((0.14, 0.015), (0.115, 0.01)):
+        obj = vmgrasp.objects.load(_lying_cylinder(tmp_path / f"rod{length}.stl", 0.02, length))
+        placement = vmgrasp.place(vmgrasp.fit_template(obj.mesh()), obj.real_object(), rules=rules)
+        assert placement.approach.startswith("table edge, above")
+        edge, out = np.asarray(placement.support.point), np.asarray(placement.support.outward)
+        assert (np.zeros(2) - edge) @ out == pytest.approx(-behind, abs=1e-3)
+        assert (np.asarray(placement.template.pose.position[:2]) - edge) @ out == pytest.approx(0.045, abs=1e-3)
+
+
 def _upright_cylinder(path, diameter: float, height: float) -> str:
     can = trimesh.creation.cylinder(radius=diameter / 2, height=height, sections=48)
     can.apply_translation((0.0, 0.0, height / 2))

@@ -319,9 +319,9 @@ def test_the_pipeline_search_chose_today_s_seen_sphere_cap_on_its_three_sets(tmp
     caps = {
         1.0: "a seen sphere over 1 x the cloud's extent gives way to the height field's",
         1.5: "a seen sphere over 1.5 x the cloud's extent gives way to the height field's",
-        2.0: "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted)",
+        2.0: "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted at stop 41)",
     }
-    assert tp.CANDIDATES[caps[2.0]] == tp.PipelineSettings()
+    assert tp.CANDIDATES[caps[2.0]] == tp._before_stop42(tp.PipelineSettings())
     assert tp.CANDIDATES[before].fit.sphere_span_cap == 0.0
     assert {cap: tp.CANDIDATES[name].fit.sphere_span_cap for cap, name in caps.items()} == {c: c for c in caps}
     scores = _pipeline_scores(tp, "scores.md", "scores_shapes.md", "scores_thick.md")
@@ -333,49 +333,101 @@ def test_the_pipeline_search_chose_today_s_seen_sphere_cap_on_its_three_sets(tmp
     assert len(thick) == 32 and {o.category for o in thick} == {"box", "tool"}
 
 
-def test_the_pipeline_search_s_wide_section_was_measured_and_not_adopted(tmp_path):
-    """The wide section (CloudFitSettings.wide_section_margin, stop 41): over the pipeline
-    search's four sets 5 mm holds the most trials and 10 mm loses the shapes' 9.5 cm can, but
-    the whole set run with 5 mm (committed beside the scores) holds fewer trials than the
-    reported batch, the ContactDB mug lost, so it stays off; the wide set's shapes have the
-    declared sizes, their sections within 2 cm of the wrap's largest diameter."""
+def test_the_pipeline_search_s_wide_section_for_upright_cans_too_was_measured_and_not_adopted(tmp_path):
+    """The wide section for any cylinder (CloudFitSettings.wide_section_margin with
+    ``wide_section_upright``, stop 41): the whole set run with 5 mm (committed beside the
+    scores) holds fewer trials than the reported batch, the ContactDB mug lost; on the
+    wide set the upright cans just over the limit that stop 42 added lose with every margin;
+    the wide set's shapes have the declared sizes, their sections within 2 cm of the wrap's
+    largest diameter."""
     import vmgrasp
-    from vmgrasp.perception.cloud_fit import CloudFitSettings
 
     tp = _load_script("tune_pipeline")
-    assert CloudFitSettings().wide_section_margin == 0.0
-    today = "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted)"
+    stop41 = "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted at stop 41)"
     margins = {
         0.003: "a seen section up to 3 mm over the wrap's largest planned at it",
         0.005: "a seen section up to 5 mm over the wrap's largest planned at it",
         0.01: "a seen section up to 10 mm over the wrap's largest planned at it",
     }
-    assert tp.CANDIDATES[today] == tp.PipelineSettings()
-    assert {m: tp.CANDIDATES[n].fit.wide_section_margin for m, n in margins.items()} == {m: m for m in margins}
-    scores = _pipeline_scores(tp, "scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md")
-    total = {n: sum(s[n] for s in scores.values()) for n in (today, *margins.values())}
-    assert total[margins[0.005]] == max(total.values()) > total[today]
-    assert scores["scores_shapes.md"][margins[0.01]] < scores["scores_shapes.md"][today]
+    assert tp.CANDIDATES[stop41].fit.wide_section_margin == 0.0
+    for m, n in margins.items():
+        assert (tp.CANDIDATES[n].fit.wide_section_margin, tp.CANDIDATES[n].fit.wide_section_upright) == (m, True)
+    wide = _pipeline_scores(tp, "scores_wide.md")["scores_wide.md"]
+    assert all(wide[n] <= wide[stop41] for n in margins.values())
 
     def held(path):
         with path.open() as f:
             rows = list(csv.DictReader(f))
         return sum(r["success"] == "1" for r in rows), {r["trial_id"]: r for r in rows}
 
-    results = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
     with_margin, rows = held(tp.OUT / "wide_section_5mm_all" / "results.csv")
+    results = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
     reported, base = held(results / "pipeline_all" / "results.csv")
     assert with_margin < reported and set(rows) == set(base)
     mug = [k for k in rows if k.startswith("cdb_mug/")]
     assert sum(base[k]["success"] == "1" for k in mug) == 5 and all(rows[k]["success"] == "0" for k in mug)
-    wide = tp.set_objects("wide", tmp_path)
-    assert [o.name for o in wide] == list(tp.WIDE)
-    for obj in wide:
+    shapes = tp.set_objects("wide", tmp_path)
+    assert [o.name for o in shapes] == list(tp.WIDE)
+    for obj in shapes:
         shape, sizes, _ = tp.WIDE[obj.name]
         extents = sorted(obj.mesh().extents)
         assert extents == pytest.approx(sorted(sizes if len(sizes) == 3 else (sizes[0], sizes[0], sizes[1])), abs=1e-3)
         cylinder = vmgrasp.fit_template(obj.mesh()).candidate("cylinder")
         assert abs(cylinder.sizes["diameter"] - 0.085) < 0.02
+
+
+def test_the_pipeline_search_chose_today_s_lying_wide_section_on_its_five_sets(tmp_path):
+    """The wide section for a lying cylinder only (CloudFitSettings.wide_section_margin 10 mm,
+    ``wide_section_upright`` False; stop 42): over the pipeline search's five sets it holds the
+    most trials of the stop-42 candidates, and no set falls below stop 41's default; a seen
+    handle's centre of mass 1.5 cm behind the edge before 1 cm (PipelineSettings.seen_com_fallbacks)
+    holds one trial more on the new set of lying screwdrivers only, and the whole set run with
+    it (committed beside the scores) holds fewer trials than the reported batch, so it stays off;
+    the screwdrivers are two tool pieces each, fitted by their handle."""
+    import vmgrasp
+    from vmgrasp.perception.cloud_fit import CloudFitSettings
+
+    tp = _load_script("tune_pipeline")
+    fit = CloudFitSettings()
+    assert (fit.wide_section_margin, fit.wide_section_upright) == (0.01, False)
+    assert tp.PipelineSettings().seen_com_fallbacks == (0.01,)
+    stop41 = "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted at stop 41)"
+    lying5 = "a lying seen section up to 5 mm over the wrap's largest planned at it"
+    com = {
+        0.015: "a seen centre of mass 1.5 cm behind the edge before 1 cm",
+        0.02: "a seen centre of mass 2 cm behind the edge before 1 cm",
+    }
+    assert tp.CANDIDATES[tp.ADOPTED] == tp.PipelineSettings() == tp._wide_section(0.01, upright=False)
+    assert tp.CANDIDATES[stop41].fit.wide_section_margin == 0.0
+    assert {m: tp.CANDIDATES[n].seen_com_fallbacks for m, n in com.items()} == {m: (m, 0.01) for m in com}
+    files = ("scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md", "scores_handles.md")
+    scores = _pipeline_scores(tp, *files)
+    total = {n: sum(s[n] for s in scores.values()) for n in (stop41, lying5, tp.ADOPTED, *com.values())}
+    assert total[tp.ADOPTED] == max(total.values()) > total[stop41]
+    assert all(s[tp.ADOPTED] >= s[stop41] for s in scores.values())
+    handles = scores["scores_handles.md"]
+    assert handles[com[0.015]] == handles[stop41] + 1 and handles[com[0.02]] == handles[stop41]
+    assert all(s[c] == s[stop41] for name, s in scores.items() if name != "scores_handles.md" for c in com.values())
+
+    def held(path):
+        with path.open() as f:
+            rows = list(csv.DictReader(f))
+        return {r["trial_id"]: r["success"] == "1" for r in rows}
+
+    results = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+    with_com = held(tp.OUT / "seen_com_1.5cm_all" / "results.csv")
+    reported = held(results / "pipeline_all" / "results.csv")
+    assert set(with_com) == set(reported) and sum(with_com.values()) < sum(reported.values())
+    screwdriver = [k for k in reported if k.startswith("ycb_flat_screwdriver/")]
+    assert sum(with_com[k] for k in screwdriver) > sum(reported[k] for k in screwdriver)
+    shapes = tp.set_objects("handles", tmp_path)
+    assert [o.name for o in shapes] == list(tp.HANDLES)
+    for obj in shapes:
+        d, length, ds, shaft = tp.HANDLES[obj.name]
+        assert len(obj.pieces) == 2 and obj.category == "tool"
+        assert sorted(obj.mesh().extents) == pytest.approx(sorted((d, d, length + shaft)), abs=1e-3)
+        cylinder = vmgrasp.fit_template(obj.mesh()).best
+        assert cylinder.kind == "cylinder" and cylinder.sizes["diameter"] == pytest.approx(d, abs=0.001)
 
 
 def test_the_large_sphere_search_chooses_today_s_threshold_on_generated_balls(tmp_path):

@@ -28,12 +28,14 @@ scene gives for free: the object stands on the table plane. In two steps:
      stays: the circle through a flattened bottle's wide face is wider than the bottle is
      thick (the mustard bottle, 5.8 cm thick, fits 8-10 cm circles at some yaws), and the
      hull, whose top is seen whole, is short only of the unseen back. A section thinner
-     than the wrap's least diameter is planned at it (``thin_handle``). An option, measured
-     at stop 41 and not adopted: one up to ``wide_section_margin`` wider than the wrap's
-     largest is planned at that (one view's section comes out a few millimetres wide of the
-     mesh fit's: the potted meat can's 8.5-8.7 cm where the mesh fit's is 7.8, which then
-     falls to a 10-12 cm sphere); it also takes from the top-sphere rule the upright cups
-     whose section is just over the limit (benchmarks/tune_pipeline.py, docs/decisions.md).
+     than the wrap's least diameter is planned at it (``thin_handle``), and a lying one up
+     to ``wide_section_margin`` wider than the wrap's largest at that (stop 42): one view's
+     section comes out a few millimetres wide of the mesh fit's (the potted meat can's
+     8.5-8.7 cm where the mesh fit's is 7.8), and the can then fell to a 10-12 cm sphere.
+     An upright one keeps its section (``wide_section_upright`` False): an upright cup just
+     over the limit is taken from above by its top (the placement's top-sphere rule), which
+     holds it, where the wrap at 8.5 cm left it on the table (benchmarks/tune_pipeline.py,
+     docs/decisions.md).
    * sphere: centre and radius fitted to all points.
    * box: the hull's axes; its faces at the ``box_percentile`` and 100 - ``box_percentile``
      percentiles of the points and their shadows along each axis (a top face seen whole
@@ -204,9 +206,13 @@ class CloudFitSettings:
             hull without the camera's position or the height field): step 2c of the module
             docstring (0: never; chosen in benchmarks/tune_pipeline.py).
         wide_section_margin: [m] a cylinder refitted wider than the wrap's largest diameter
-            by at most this is planned at that diameter (0: off; measured, not adopted: step
-            2 of the module docstring): one view's section comes out a few millimetres wider
-            than the mesh fit's, and a can just under the limit otherwise falls to its sphere.
+            by at most this is planned at that diameter (0: off; step 2 of the module
+            docstring): one view's section comes out a few millimetres wider than the mesh
+            fit's, and a can just under the limit otherwise falls to its sphere (chosen in
+            benchmarks/tune_pipeline.py at stop 42, with ``wide_section_upright`` False).
+        wide_section_upright: the wide section applies to an upright cylinder too (False: only
+            to a lying one; an upright cup just over the limit is then left to the top-sphere
+            rule, vmgrasp.sweeps.placement.top_sphere, which holds it where the wrap did not).
     """
 
     upright_angle: float = 30.0
@@ -236,7 +242,8 @@ class CloudFitSettings:
     visible_floor: float = 0.005
     thin_handle: bool = True
     sphere_span_cap: float = 2.0
-    wide_section_margin: float = 0.0
+    wide_section_margin: float = 0.01
+    wide_section_upright: bool = False
 
     def __post_init__(self) -> None:
         kinds = ("cylinder", "sphere")
@@ -454,7 +461,8 @@ def _refined(
     elif c.kind == "cylinder":
         axis = rot[:, 2]
         up = seg.normal
-        if abs(axis @ up) >= np.cos(np.radians(s.upright_angle)):
+        upright = abs(axis @ up) >= np.cos(np.radians(s.upright_angle))
+        if upright:
             axis = up.copy()
         else:
             axis = axis - (axis @ up) * up
@@ -505,7 +513,8 @@ def _refined(
         if s.thin_handle and c.graspable and 0 < mesh_fit.THIN_HANDLE <= 2 * radius < least:
             why += f"; a thin handle ({2000 * radius:.1f} mm) planned at the wrap's smallest diameter"
             radius = least / 2
-        if s.wide_section_margin > 0 and most < 2 * radius <= most + s.wide_section_margin:
+        wide = s.wide_section_margin > 0 and (s.wide_section_upright or not upright)
+        if wide and most < 2 * radius <= most + s.wide_section_margin:
             why += f"; a section {2000 * radius:.1f} mm wide planned at the wrap's largest diameter"
             radius = most / 2
         sizes = {"diameter": 2 * radius, "height": c.sizes["height"]}

@@ -91,7 +91,8 @@ class PipelineSettings:
             edge at ``seen_com_margin`` (the placement rule's ``com_margin_fallbacks``): a
             short lying handle (a 12 cm marker) has no grasp on its held part with its
             centre of mass 3 cm behind the edge, and on the table the fingers cannot get
-            under it; 0.01: the everyday objects' margin, as the ground truth uses.
+            under it; 0.01: the everyday objects' margin, as the ground truth uses (1.5 cm
+            before it measured at stop 42 and not adopted: docs/decisions.md).
         seen_large_sphere: [m] the placement rule's ``large_sphere`` for what the camera
             saw (the ground truth keeps ``rules.large_sphere``): one view fits a cup or a
             mug as a sphere of 8.5-9.5 cm, which the hand holds more often from straight
