@@ -16,6 +16,7 @@ from vmgrasp.sweeps.trials import Trial
 
 ROOT = Path(__file__).resolve().parents[1]
 SEARCHES = sorted((ROOT / "benchmarks" / "tuning").glob("*.toml"))
+RESULTS = ROOT / "benchmarks" / "results"
 
 
 def _load_script(name: str):
@@ -298,6 +299,12 @@ def test_every_pipeline_candidate_keys_the_trials_it_recorded():
     assert missing == []
 
 
+def _held_trials(path: Path) -> dict[str, bool]:
+    """A pipeline batch's results.csv: whether each trial (by its id) succeeded."""
+    with path.open() as f:
+        return {r["trial_id"]: r["success"] == "1" for r in csv.DictReader(f)}
+
+
 def _pipeline_scores(tp, *names: str) -> dict[str, dict[str, int]]:
     """Per committed scores file of the pipeline search: each candidate's trials succeeded."""
     import re
@@ -355,17 +362,11 @@ def test_the_pipeline_search_s_wide_section_for_upright_cans_too_was_measured_an
     wide = _pipeline_scores(tp, "scores_wide.md")["scores_wide.md"]
     assert all(wide[n] <= wide[stop41] for n in margins.values())
 
-    def held(path):
-        with path.open() as f:
-            rows = list(csv.DictReader(f))
-        return sum(r["success"] == "1" for r in rows), {r["trial_id"]: r for r in rows}
-
-    with_margin, rows = held(tp.OUT / "wide_section_5mm_all" / "results.csv")
-    results = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
-    reported, base = held(results / "pipeline_all" / "results.csv")
-    assert with_margin < reported and set(rows) == set(base)
-    mug = [k for k in rows if k.startswith("cdb_mug/")]
-    assert sum(base[k]["success"] == "1" for k in mug) == 5 and all(rows[k]["success"] == "0" for k in mug)
+    with_margin = _held_trials(tp.OUT / "wide_section_5mm_all" / "results.csv")
+    reported = _held_trials(RESULTS / "pipeline_all" / "results.csv")
+    assert set(with_margin) == set(reported) and sum(with_margin.values()) < sum(reported.values())
+    mug = [k for k in reported if k.startswith("cdb_mug/")]
+    assert sum(reported[k] for k in mug) == 5 and not any(with_margin[k] for k in mug)
     shapes = tp.set_objects("wide", tmp_path)
     assert [o.name for o in shapes] == list(tp.WIDE)
     for obj in shapes:
@@ -409,14 +410,8 @@ def test_the_pipeline_search_chose_today_s_lying_wide_section_on_its_five_sets(t
     assert handles[com[0.015]] == handles[stop41] + 1 and handles[com[0.02]] == handles[stop41]
     assert all(s[c] == s[stop41] for name, s in scores.items() if name != "scores_handles.md" for c in com.values())
 
-    def held(path):
-        with path.open() as f:
-            rows = list(csv.DictReader(f))
-        return {r["trial_id"]: r["success"] == "1" for r in rows}
-
-    results = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
-    with_com = held(tp.OUT / "seen_com_1.5cm_all" / "results.csv")
-    reported = held(results / "pipeline_all" / "results.csv")
+    with_com = _held_trials(tp.OUT / "seen_com_1.5cm_all" / "results.csv")
+    reported = _held_trials(RESULTS / "pipeline_all" / "results.csv")
     assert set(with_com) == set(reported) and sum(with_com.values()) < sum(reported.values())
     screwdriver = [k for k in reported if k.startswith("ycb_flat_screwdriver/")]
     assert sum(with_com[k] for k in screwdriver) > sum(reported[k] for k in screwdriver)
@@ -614,8 +609,7 @@ def test_the_jitter_clearance_search_keeps_today_s_rule_on_the_clearance_search_
     assert len(shapes) == 39
     slug = _load_script("tune_pipeline").slug
     assert {o.name for o in shapes} >= {slug(n) for n in (*clearance.MUGS, *clearance.UPRIGHT_BOXES)}
-    scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "jitter_clearance"
-              / "scores.md").read_text()  # fmt: skip
+    scores = (RESULTS / "tuning" / "jitter_clearance" / "scores.md").read_text()
     assert all(o.name in scores for o in shapes)
 
 
@@ -638,8 +632,7 @@ def test_the_thumb_open_search_chose_today_s_rule_and_its_before_is_the_rule_bef
     assert (before.jitter_shift, before.jitter_yaw, before.jitter_thumb) == (0, 0, 0)
     wrap = grasps.get("medium_wrap").pregrasp.open_posture
     assert {k: v for k, v in wrap.items() if k != "rh_THJ5"} == search.WRAP and wrap["rh_THJ5"] == -0.7
-    scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "thumb_open"
-              / "scores.md").read_text()  # fmt: skip
+    scores = (RESULTS / "tuning" / "thumb_open" / "scores.md").read_text()
     assert all(f"| {name} |" in scores for name in search.CANDIDATES)
 
 
@@ -673,8 +666,7 @@ def test_the_thick_box_search_chose_today_s_rule_and_its_shapes_are_as_declared(
     assert search.order(box, PlacementRules(thick_box_sphere_least=0.06)) == search.order(box, on)
     grown = search.order(box, PlacementRules(thick_box_sphere_least=0.065))[0]
     assert grown == ("sphere", "", repr({"diameter": 0.065}))
-    scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "thick_box"
-              / "scores.md").read_text()  # fmt: skip
+    scores = (RESULTS / "tuning" / "thick_box" / "scores.md").read_text()
     assert all(f"| {name} |" in scores for name in search.CANDIDATES)
 
 
@@ -703,8 +695,7 @@ def test_the_section_width_search_chose_today_s_far_share_and_its_shapes_are_as_
     assert mug.category == "mug" and mug.density == 1000.0 and len(mug.pieces) == 4
     assert list(mug.mesh().extents) == pytest.approx([0.07 + search.HANDLE_REACH, 0.07, 0.09], abs=1e-3)
     assert fit_template(mug.mesh()).best.kind == "cylinder"
-    scores = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "section_width"
-              / "scores.md").read_text()  # fmt: skip
+    scores = (RESULTS / "tuning" / "section_width" / "scores.md").read_text()
     assert all(f"| {name} |" in scores for name in search.CANDIDATES)
     # the adopted share holds the most trials among the candidates holding the most shapes
     rows = {cells[0]: (int(cells[-2].split(" of ")[0]), int(cells[-1].split(" of ")[0]))
@@ -716,8 +707,7 @@ def test_the_section_width_search_chose_today_s_far_share_and_its_shapes_are_as_
     heavy = search.at_density(bottle, 1000.0)
     assert bottle.mass is None and heavy.density == pytest.approx(1000.0)
     assert heavy.mass == pytest.approx(1000.0 * math.pi * 0.04 * 0.025 * 0.15, rel=0.01)  # the 8 x 5 x 15 cm prism
-    dense = (Path(__file__).resolve().parents[1] / "benchmarks" / "results" / "tuning" / "section_width"
-             / "scores_density_1000.md").read_text()  # fmt: skip
+    dense = (RESULTS / "tuning" / "section_width" / "scores_density_1000.md").read_text()
     assert "--density 1000" in dense and all(f"| {name} |" in dense for name in search.CANDIDATES)
     trials = {cells[0]: int(cells[-1].split(" of ")[0])
               for line in dense.splitlines() if line.startswith("| ") and " of 22 |" in line
