@@ -570,22 +570,36 @@ HANDLES = {
 """Generated lying handles with a thin shaft (``--set handles``, stop 42)."""
 
 
-def handle_objects(folder: Path) -> list[EverydayObject]:
-    """The HANDLES as two convex pieces each in ``folder`` (the handle along -x, the shaft along
-    +x, overlapping it by 2 mm; resting on z = 0, the whole centred in x), tools."""
+def screwdriver(
+    folder: Path,
+    name: str,
+    d: float,
+    handle: float,
+    shaft_d: float,
+    shaft: float,
+    *,
+    overlap: float = 0.004,
+    sections: tuple[int, int] = (32, 32),
+) -> EverydayObject:
+    """A lying screwdriver exported into ``folder`` as ``name``: a handle ``d`` x ``handle`` [m]
+    and a shaft ``shaft_d`` x ``shaft`` along +x beyond it, overlapping it by ``overlap`` [m],
+    the whole centred in x, the handle's underside at z = 0; two convex pieces (``sections``
+    around each), a tool."""
     import trimesh
 
-    out = []
-    turn = trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0])
-    for name, (d, length, ds, shaft_length) in HANDLES.items():
-        handle = trimesh.creation.cylinder(radius=d / 2, height=length, sections=48, transform=turn)
-        shaft = trimesh.creation.cylinder(radius=ds / 2, height=shaft_length + 0.002, sections=24, transform=turn)
-        handle.apply_translation([-length / 2, 0.0, 0.0])
-        shaft.apply_translation([shaft_length / 2 - 0.001, 0.0, 0.0])
-        for part in (handle, shaft):
-            part.apply_translation([(length - shaft_length) / 2, 0.0, d / 2])
-        out.append(export_pieces(folder, name, (handle, shaft), "tool"))
-    return out
+    parts = []
+    for diameter, length, x, n in ((d, handle, -shaft / 2, sections[0]),
+                                   (shaft_d, shaft + overlap, handle / 2 - overlap / 2, sections[1])):  # fmt: skip
+        part = trimesh.creation.cylinder(radius=diameter / 2, height=length, sections=n)
+        part.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
+        part.apply_translation((x, 0.0, d / 2))
+        parts.append(part)
+    return export_pieces(folder, name, parts, "tool")
+
+
+def handle_objects(folder: Path) -> list[EverydayObject]:
+    """The HANDLES in ``folder`` (:func:`screwdriver`, the shaft overlapping the handle by 2 mm)."""
+    return [screwdriver(folder, name, *spec, overlap=0.002, sections=(48, 24)) for name, spec in HANDLES.items()]
 
 
 SETS = ("tuning", "shapes", "thick", "wide", "handles")

@@ -11,7 +11,8 @@ of its faces (3 of 3), and a screen over the shipped set with the wrap's thumb s
 14 trials. Each candidate here is the wrap's
 ``thumb_sync`` (a ``PlanSettings`` override; the registry is not changed by this script).
 
-The shapes are generated here (TOOLS: a lying screwdriver, a handle and a long thin shaft;
+The shapes are generated here (TOOLS: a lying screwdriver, a handle and a long thin shaft,
+tune_pipeline.screwdriver;
 TALL_BOXES: boxes standing on end at a packaged box's density and at a filled one's, the
 sugar box's 660 kg/m^3 among them; both none the size of a shipped object's fit), with the
 pipeline search's SHAPES and tune_standing_box.py's STANDING boxes as guards; each loaded as
@@ -33,12 +34,10 @@ import time
 from pathlib import Path
 
 import mujoco
-import numpy as np
-import trimesh
 from pinned import STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
 from tune_clearance import upright_box
 from tune_large_sphere import score, write_held_table
-from tune_pipeline import export_pieces, shape_objects, slug
+from tune_pipeline import screwdriver, shape_objects, slug
 from tune_standing_box import STANDING
 
 import vmgrasp
@@ -74,18 +73,6 @@ CANDIDATES = {
 OUT = Path(__file__).parent / "results" / "tuning" / "wrap_thumb_sync" / "scores.md"
 
 
-def screwdriver(folder: Path, name: str, d: float, handle: float, shaft_d: float, shaft: float) -> EverydayObject:
-    """A handle ``d`` x ``handle`` [m] and a shaft ``shaft_d`` x ``shaft`` along +x beyond it,
-    lying on the table (the handle's underside at z = 0), overlapping by 4 mm; a tool."""
-    parts = []
-    for diameter, length, x in ((d, handle, -shaft / 2), (shaft_d, shaft + 0.004, handle / 2 - 0.002)):
-        part = trimesh.creation.cylinder(radius=diameter / 2, height=length, sections=32)
-        part.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0.0, 1.0, 0.0]))
-        part.apply_translation((x, 0.0, d / 2))
-        parts.append(part)
-    return export_pieces(folder, slug(name), parts, "tool")
-
-
 def tall_box(folder: Path, name: str, sizes: tuple[float, float, float], category: str) -> EverydayObject:
     """tune_clearance.py's upright box, of ``category``."""
     return dataclasses.replace(upright_box(folder, name, *sizes), category=category)
@@ -101,7 +88,7 @@ def main() -> None:
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="vmgrasp-wrap-sync-") as tmp:
         folder = Path(tmp)
-        objects = [screwdriver(folder, name, *spec) for name, spec in TOOLS.items()]
+        objects = [screwdriver(folder, slug(name), *spec) for name, spec in TOOLS.items()]
         objects += [tall_box(folder, name, *spec) for name, spec in TALL_BOXES.items()]
         shapes = shape_objects(folder)
         standing = [f"standing box {w * 100:g} x {d * 100:g} x {h * 100:g} cm" for w, d, h in STANDING]
