@@ -33,7 +33,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP38_PINNED, STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP38_PINNED, STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when run as a script
 from tune_large_sphere import score, write_held_table
 from tune_long_box import BARS, CATEGORIES, GUARDS, flat_bar
 from tune_pipeline import export_pieces, shape_objects, slug
@@ -96,10 +96,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    # as this search ran (stop 35), before stop 38's thick flat box rule and stop 40's wrap moved for a
-    # flattened section
-    rules = {name: dataclasses.replace(PlacementRules(**STOP38_PINNED, **STOP40_PINNED), long_box_ratio=r,
-                                       long_box_span=f)
+    # as this search ran (stop 35), before stop 38's thick flat box rule, stop 40's wrap moved for a
+    # flattened section and stop 43's oversize sphere
+    rules = {name: dataclasses.replace(PlacementRules(**STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED),
+                                       long_box_ratio=r, long_box_span=f)
              for name, (r, f) in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     cases = [(f"{cat} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", (a, b, c), cat) for cat in CATEGORIES

@@ -4,7 +4,7 @@ The tuning objects are the everyday objects' tuning subset (vmgrasp.sweeps.objec
 less the paper set the pipeline reports on (vmgrasp.sweeps.pipeline_run.PAPER_SET); the trial
 seeds (100 to 104) are not the batch's. Each candidate is a change of PipelineSettings.
 
-    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...] [--set tuning|shapes|thick|wide|handles]
+    python benchmarks/tune_pipeline.py [--workers 2] [--only NAME ...] [--set tuning|shapes|thick|wide|handles|oversize]
         [--fresh]
 
 writes benchmarks/results/tuning/pipeline/scores.md (trials succeeded per candidate, and per object);
@@ -12,7 +12,9 @@ writes benchmarks/results/tuning/pipeline/scores.md (trials succeeded per candid
 and writes scores_shapes.md; ``--set thick`` (stop 41) the thick flat shapes of
 benchmarks/tune_thick_box.py, each as a packaged box and as a tool, and writes scores_thick.md;
 ``--set wide`` (stop 41) the WIDE sections near the wrap's largest diameter (scores_wide.md);
-``--set handles`` (stop 42) the lying screwdrivers of HANDLES (scores_handles.md).
+``--set handles`` (stop 42) the lying screwdrivers of HANDLES (scores_handles.md); ``--set
+oversize`` (stop 43) the balls and jars of benchmarks/tune_oversize_sphere.py, just over the
+power sphere's largest (scores_oversize.md).
 Each finished trial is appended to trials.csv beside it, keyed by its candidate's settings and
 MuJoCo's version: an interrupted run resumes where it stopped, and a candidate whose settings
 changed is rerun. After a change of the code (not of the settings), rerun with ``--fresh``.
@@ -43,8 +45,8 @@ from vmgrasp.sweeps.table import truncate_torn_tail
 
 SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
-ADOPTED = "a lying seen section up to 10 mm over the wrap's largest planned at it (adopted)"
-"""Today's defaults (stop 42), the candidate whose settings are ``PipelineSettings()``."""
+ADOPTED = "a sphere up to 15 mm over the power sphere's largest planned at it (adopted)"
+"""Today's defaults (stop 43), the candidate whose settings are ``PipelineSettings()``."""
 COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
 
@@ -118,6 +120,10 @@ planned at it) where it keeps the earlier behaviour (left out of the key as ``ST
 STOP42_REPR = ", wide_section_upright=True"
 """The cloud fit's stop-42 field (the wide section for a lying cylinder only) where it keeps the
 earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+STOP43_REPR = (", oversize_sphere_ranked=True", ", oversize_sphere=0.0")
+"""The placement rule's stop-43 fields (a sphere just over the power sphere's largest planned at
+it, in the fit's ranking) where they keep the earlier behaviour (left out of the key as
+``STOP32_REPR`` is)."""
 
 
 STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
@@ -151,9 +157,20 @@ diameter planned at it), off: the candidates compared before it keep their meani
 is then ``STOP41_REPR``'s and ``STOP42_REPR``'s, left out of the key)."""
 
 
+STOP42_RULES = {"oversize_sphere": 0.0}
+"""The placement rule's stop-43 choice (a sphere up to 15 mm over the power sphere's largest
+planned at it), off: the candidates compared before it keep their meaning (their repr is then
+``STOP43_REPR``'s, left out of the key)."""
+
+
+def _before_stop43(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-43 oversize sphere off."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP42_RULES))
+
+
 def _before_stop42(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the cloud fit's stop-42 lying wide section off."""
-    return dataclasses.replace(s, fit=dataclasses.replace(s.fit, **STOP41_FIT))
+    """``s`` with the cloud fit's stop-42 lying wide section and the stop-43 oversize sphere off."""
+    return _before_stop43(dataclasses.replace(s, fit=dataclasses.replace(s.fit, **STOP41_FIT)))
 
 
 def _before_stop41(s: PipelineSettings) -> PipelineSettings:
@@ -248,6 +265,12 @@ def _wide_section(margin: float, *, upright: bool = True) -> PipelineSettings:
 def _seen_com(fallbacks: tuple[float, ...]) -> PipelineSettings:
     """Stop 41's pipeline with ``seen_com_fallbacks`` at ``fallbacks`` [m]."""
     return dataclasses.replace(_before_stop42(PipelineSettings()), seen_com_fallbacks=fallbacks)
+
+
+def _oversize_sphere(margin: float) -> PipelineSettings:
+    """Stop 42's pipeline with the placement rule's ``oversize_sphere`` at ``margin`` [m]."""
+    s = _before_stop43(PipelineSettings())
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, oversize_sphere=margin))
 
 
 def _seen_sphere_cap(cap: float) -> PipelineSettings:
@@ -395,7 +418,9 @@ CANDIDATES = {
     "a lying seen section up to 5 mm over the wrap's largest planned at it": _wide_section(0.005, upright=False),
     # (10 mm adopted: the most trials of the five sets, 318 of 440 against 313, and no set below stop 41's default;
     # on the reported whole set it gains the potted meat can, 2 -> 5)
-    ADOPTED: PipelineSettings(),
+    "a lying seen section up to 10 mm over the wrap's largest planned at it (adopted at stop 42)": _before_stop43(
+        PipelineSettings()
+    ),
     # stop 42, measured and not adopted: a lying handle whose seen centre of mass cannot stay 3 cm behind a table's
     # edge tried at 1.5 (or 2) cm before the everyday objects' 1 cm (PipelineSettings.seen_com_fallbacks; the new
     # --set handles of lying screwdrivers): 1.5 cm holds one trial more there, 2 cm none, both tie on the other
@@ -403,6 +428,16 @@ CANDIDATES = {
     # (the flat screwdriver 1 -> 2, the ContactDB airplane and eyeglasses a trial each lost; docs/decisions.md)
     "a seen centre of mass 1.5 cm behind the edge before 1 cm": _seen_com((0.015, 0.01)),
     "a seen centre of mass 2 cm behind the edge before 1 cm": _seen_com((0.02, 0.01)),
+    # stop 43: a sphere (seen, or on a seen wide can's top) up to N mm over the power sphere's largest (12 cm)
+    # planned at it (PlacementRules.oversize_sphere; the new --set oversize of balls and jars just over it)
+    "a sphere up to 5 mm over the power sphere's largest planned at it": _oversize_sphere(0.005),
+    "a sphere up to 10 mm over the power sphere's largest planned at it": _oversize_sphere(0.01),
+    # (15 mm adopted: on the oversize set 29 of 50 against 11 off, 17 at 5 mm and 22 at 10; the everyday objects'
+    # search on the same shapes, benchmarks/tune_oversize_sphere.py, 13 of 50 at 10 and 15 mm against 5 off)
+    ADOPTED: PipelineSettings(),
+    "a sphere up to 15 mm over the power sphere's largest planned at it, after every candidate within the hand's "
+    "sizes": dataclasses.replace(PipelineSettings(), rules=dataclasses.replace(PlacementRules(),
+                                                                             oversize_sphere_ranked=False)),
 }
 
 
@@ -602,7 +637,7 @@ def handle_objects(folder: Path) -> list[EverydayObject]:
     return [screwdriver(folder, name, *spec, overlap=0.002, sections=(48, 24)) for name, spec in HANDLES.items()]
 
 
-SETS = ("tuning", "shapes", "thick", "wide", "handles")
+SETS = ("tuning", "shapes", "thick", "wide", "handles", "oversize")
 """The trial sets (``--set``)."""
 SET_TEXT = {
     "tuning": ("the everyday objects' tuning subset less the paper set", "the tuning objects"),
@@ -613,6 +648,11 @@ SET_TEXT = {
     ),
     "wide": ("the WIDE shapes of this script, generated by it: sections near the wrap's largest", "wide sections"),
     "handles": ("the HANDLES of this script, generated by it: lying screwdrivers", "lying screwdrivers"),
+    "oversize": (
+        "the shapes of benchmarks/tune_oversize_sphere.py, generated by it: balls, spheroids and jars just over "
+        "the power sphere's largest",
+        "shapes just over the power sphere's largest",
+    ),
 }
 """Per set: what its objects are, and the report's title."""
 
@@ -625,6 +665,11 @@ def set_objects(which: str, folder: Path) -> list[EverydayObject | str]:
         return wide_objects(folder)
     if which == "handles":
         return handle_objects(folder)
+    if which == "oversize":  # (imported here: tune_oversize_sphere imports this module)
+        from tune_oversize_sphere import SHAPES as OVERSIZE
+        from tune_oversize_sphere import shape
+
+        return [shape(folder, name, *spec) for name, spec in OVERSIZE.items()]
     if which == "thick":  # (imported here: tune_thick_box imports this module)
         from tune_thick_box import CATEGORIES, thick_shape
         from tune_thick_box import SHAPES as THICK
@@ -643,13 +688,13 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP42_REPR``, ``STOP41_REPR``, ``STOP40_REPR``, ``STOP39_REPR``, ``STOP38_REPR``,
+    less ``STOP43_REPR``, ``STOP42_REPR``, ``STOP41_REPR``, ``STOP40_REPR``, ``STOP39_REPR``, ``STOP38_REPR``,
     ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that
     keys its cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    stops = (STOP42_REPR, STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR, *STOP34_REPR,
-             STOP33_REPR, STOP32_REPR)  # fmt: skip
+    stops = (*STOP43_REPR, STOP42_REPR, STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR,
+             *STOP34_REPR, STOP33_REPR, STOP32_REPR)  # fmt: skip
     for part in stops:
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -678,8 +723,9 @@ def main() -> None:
     ap.add_argument("--only", nargs="*", help="candidate names to run (default: all)")
     ap.add_argument("--set", choices=SETS, default="tuning",
                     help="the tuning objects (scores.md), the synthetic SHAPES (scores_shapes.md), the thick flat "
-                         "shapes of tune_thick_box.py (scores_thick.md), the WIDE sections (scores_wide.md) "
-                         "or the lying HANDLES (scores_handles.md)")  # fmt: skip
+                         "shapes of tune_thick_box.py (scores_thick.md), the WIDE sections (scores_wide.md), "
+                         "the lying HANDLES (scores_handles.md) or the shapes of tune_oversize_sphere.py just over "
+                         "the power sphere's largest (scores_oversize.md)")  # fmt: skip
     ap.add_argument("--fresh", action="store_true", help="discard the finished trials of earlier runs")
     args = ap.parse_args()
     err = Console(stderr=True)
@@ -738,8 +784,8 @@ def main() -> None:
             stages = ",".join(sorted({r[4] for r in mine if not r[3]}))
             cells.append(f"{sum(r[3] for r in mine)}/{len(mine)} {mine[0][5]}" + (f" ({stages})" if stages else ""))
         lines.append(f"| {n} | " + " | ".join(cells) + " |")
-    name = {"tuning": "scores.md", "shapes": "scores_shapes.md", "thick": "scores_thick.md",
-            "wide": "scores_wide.md", "handles": "scores_handles.md"}[args.set]  # fmt: skip
+    name = {"tuning": "scores.md", "shapes": "scores_shapes.md", "thick": "scores_thick.md", "wide": "scores_wide.md",
+            "handles": "scores_handles.md", "oversize": "scores_oversize.md"}[args.set]  # fmt: skip
     (OUT / name).write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -53,7 +53,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, slug
 
@@ -160,7 +160,8 @@ def main() -> None:
             objects = [at_density(obj, args.density) for obj in objects]
         for obj in objects:
             assert np.isclose(obj.mesh().bounds[0][2], 0.0, atol=1e-9), obj.name
-        rules = {name: PlacementRules(**{**STOP40_PINNED, **fields}) for name, fields in CANDIDATES.items()}
+        pins = {**STOP40_PINNED, **STOP43_PINNED}
+        rules = {name: PlacementRules(**{**pins, **fields}) for name, fields in CANDIDATES.items()}
         table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start
     print(f"{wall:.0f} s", file=sys.stderr)

@@ -37,7 +37,7 @@ from unittest import mock
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP40_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
 from tune_large_sphere import score, write_held_table
 from tune_long_box import BARS, CATEGORIES, flat_bar
 from tune_pipeline import export_pieces, shape_objects, slug
@@ -154,7 +154,7 @@ def main() -> None:
         table = {}
         for name in CANDIDATES:
             with candidate_fit(name):
-                table.update(score(objects, {name: PlacementRules(**STOP40_PINNED)}, args.workers))
+                table.update(score(objects, {name: PlacementRules(**STOP40_PINNED, **STOP43_PINNED)}, args.workers))
     wall = time.perf_counter() - start
     lines = [
         "# When a thin handle is the held part: generated handles",

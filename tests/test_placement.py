@@ -18,7 +18,14 @@ from vmgrasp.execution.objects import object_from_template
 from vmgrasp.execution.world import TABLE_HALF, build_world
 from vmgrasp.poses import Pose
 from vmgrasp.sweeps.pipeline import PipelineSettings, run_trial_traced
-from vmgrasp.sweeps.placement import TOP_SPHERE, PlacementRules, PlanSettings, placement_candidates, top_sphere
+from vmgrasp.sweeps.placement import (
+    TOP_SPHERE,
+    PlacementRules,
+    PlanSettings,
+    oversize_sphere,
+    placement_candidates,
+    top_sphere,
+)
 
 
 def _export(mesh: trimesh.Trimesh, path) -> str:
@@ -418,6 +425,52 @@ def test_a_can_too_wide_to_wrap_is_taken_from_above_as_a_sphere_on_its_top(tmp_p
     narrow = vmgrasp.fit_template(vmgrasp.objects.load(_upright_cylinder(tmp_path / "narrow.stl", 0.06, 0.14)).mesh())
     assert top_sphere(narrow.candidate("cylinder"), Pose(), rules) is None
     assert placement_candidates(narrow, Pose(), rules)[0] == narrow.best
+
+
+def test_a_ball_or_a_can_just_over_the_power_sphere_s_largest_is_planned_at_it(tmp_path):
+    """PlacementRules.oversize_sphere (15 mm): a fitted sphere, or an upright can's top sphere,
+    12-13.5 cm across is planned at the power sphere's largest, 12 cm, about its own centre;
+    a larger one, or any with the rule off, is not graspable."""
+    rules = PlacementRules()
+    assert rules.oversize_sphere == 0.015 and vmgrasp.templates.Sphere.limits["diameter"][1] == 0.12
+    fits = {}
+    for d in (0.126, 0.137):
+        ball = trimesh.creation.icosphere(subdivisions=3, radius=d / 2)
+        ball.apply_translation((0, 0, d / 2))
+        fits[d] = vmgrasp.fit_template(vmgrasp.objects.load(_export(ball, tmp_path / f"ball{d}.stl")).mesh())
+    fitted = fits[0.126].candidate("sphere")
+    assert not fitted.graspable and fitted.sizes["diameter"] == pytest.approx(0.126, abs=0.002)
+    planned = placement_candidates(fits[0.126], Pose(), rules)[0]
+    assert planned.kind == "sphere" and planned.graspable and planned.sizes == {"diameter": 0.12}
+    assert planned.pose == fitted.pose and planned.template().diameter == 0.12
+    assert planned.reason.endswith(f"from {fitted.sizes['diameter'] * 100:.1f} cm (oversize_sphere)")
+    assert oversize_sphere(fitted, PlacementRules(oversize_sphere=0.0)) is None
+    assert placement_candidates(fits[0.126], Pose(), PlacementRules(oversize_sphere=0.0)) == []
+    assert placement_candidates(fits[0.137], Pose(), rules) == []  # 1.7 cm over: beyond 1.5
+    # in the fit's ranking, ahead of a graspable cylinder ranked after it; last, if asked
+    from vmgrasp.objects.fit import make_candidate
+
+    wrap = make_candidate("cylinder", {"diameter": 0.07, "height": 0.1}, np.zeros(3), np.eye(3), 0.5, 0.001, 1.0, "a")
+    mixed = dataclasses.replace(fits[0.126], candidates=(fitted, wrap))
+    assert [c.kind for c in placement_candidates(mixed, Pose(), rules)] == ["sphere", "cylinder"]
+    last = PlacementRules(oversize_sphere_ranked=False)
+    assert [c.kind for c in placement_candidates(mixed, Pose(), last)] == ["cylinder", "sphere"]
+    # a 12.5 x 10 cm upright can: the sphere on its top planned at 12 cm, its centre from the can's own
+    # radius: 10 - 0.7 x 6.25 = 5.6 cm above the table
+    can = vmgrasp.fit_template(vmgrasp.objects.load(_upright_cylinder(tmp_path / "jar.stl", 0.125, 0.10)).mesh())
+    top = top_sphere(can.candidate("cylinder"), Pose(), rules)
+    assert top is not None and top.sizes == {"diameter": 0.12} and top.graspable
+    diameter = can.candidate("cylinder").sizes["diameter"]
+    np.testing.assert_allclose(top.pose.position, (0.0, 0.0, 0.10 - 0.7 * diameter / 2), atol=0.002)
+    assert top_sphere(can.candidate("cylinder"), Pose(), PlacementRules(oversize_sphere=0.0)) is None
+
+
+def test_the_shipped_mini_soccer_ball_is_planned_at_12_cm_and_lifted():
+    result = vmgrasp.grasp_object("ycb_mini_soccer_ball")  # its fitted sphere 12.6 cm
+    assert result.template.kind == "sphere" and result.template.sizes == {"diameter": 0.12}
+    assert "oversize_sphere" in result.template.reason
+    assert result.success, result.outcome.reason
+    assert result.outcome.height_gained >= 0.08
 
 
 def test_the_shipped_master_chef_can_is_lifted_from_above_by_its_top():

@@ -259,9 +259,9 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
 
 
 def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
-    """stop 39's and stop 40's candidates, run into benchmarks/results/tuning/objects_stop39/ and
-    objects_stop40/, keep their folders' keys (the candidates run before the stop's default
-    changed pin the earlier rule, whose off values are left out of the key)."""
+    """stop 39's, stop 40's and stop 43's candidates, run into benchmarks/results/tuning/objects_stop39/,
+    objects_stop40/ and objects_stop43/, keep their folders' keys (the candidates run before the stop's
+    default changed pin the earlier rule, whose off values are left out of the key)."""
     import tomllib
 
     from vmgrasp.sweeps.object_run import Jitter
@@ -274,11 +274,14 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     stop39 = {p.name for p in (tuning / "objects_stop39").iterdir() if p.is_dir()}
     assert len(stop39) == 11 and all("stop 39" in spec["candidate"][f.rsplit("-", 1)[0]]["note"] for f in stop39)
     stop40 = {p.name for p in (tuning / "objects_stop40").iterdir() if p.is_dir()}
-    assert {f.rsplit("-", 1)[0] for f in stop40} == {"chosen", "section_far_before"}
-    # the chosen of stop 40 is stop 39's far share at 0.5, the same rule and so the same key
-    assert {f.rsplit("-", 1)[1] for f in stop40 if f.startswith("chosen-")} == {
+    assert {f.rsplit("-", 1)[0] for f in stop40} == {"oversize_before", "section_far_before"}
+    # stop 40's chosen (renamed oversize_before at stop 43) is stop 39's far share at 0.5, the same
+    # rule and so the same key
+    assert {f.rsplit("-", 1)[1] for f in stop40 if f.startswith("oversize_before-")} == {
         f.rsplit("-", 1)[1] for f in stop39 if f.startswith("section_far_50-")}
-    for folder in stop39 | stop40:
+    stop43 = {p.name for p in (tuning / "objects_stop43").iterdir() if p.is_dir()}
+    assert {f.rsplit("-", 1)[0] for f in stop43} == {"chosen"} and spec["candidate"]["chosen"].get("chosen")
+    for folder in stop39 | stop40 | stop43:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
         settings = PlanSettings(pregrasp=cand.get("pregrasp", {}), overrides=cand.get("params", {}))
@@ -391,6 +394,7 @@ def test_the_pipeline_search_chose_today_s_lying_wide_section_on_its_five_sets(t
     tp = _load_script("tune_pipeline")
     fit = CloudFitSettings()
     assert (fit.wide_section_margin, fit.wide_section_upright) == (0.01, False)
+    stop42 = "a lying seen section up to 10 mm over the wrap's largest planned at it (adopted at stop 42)"
     assert tp.PipelineSettings().seen_com_fallbacks == (0.01,)
     stop41 = "a seen sphere over 2 x the cloud's extent gives way to the height field's (adopted at stop 41)"
     lying5 = "a lying seen section up to 5 mm over the wrap's largest planned at it"
@@ -398,14 +402,14 @@ def test_the_pipeline_search_chose_today_s_lying_wide_section_on_its_five_sets(t
         0.015: "a seen centre of mass 1.5 cm behind the edge before 1 cm",
         0.02: "a seen centre of mass 2 cm behind the edge before 1 cm",
     }
-    assert tp.CANDIDATES[tp.ADOPTED] == tp.PipelineSettings() == tp._wide_section(0.01, upright=False)
+    assert tp.CANDIDATES[stop42] == tp._before_stop43(tp.PipelineSettings()) == tp._wide_section(0.01, upright=False)
     assert tp.CANDIDATES[stop41].fit.wide_section_margin == 0.0
     assert {m: tp.CANDIDATES[n].seen_com_fallbacks for m, n in com.items()} == {m: (m, 0.01) for m in com}
     files = ("scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md", "scores_handles.md")
     scores = _pipeline_scores(tp, *files)
-    total = {n: sum(s[n] for s in scores.values()) for n in (stop41, lying5, tp.ADOPTED, *com.values())}
-    assert total[tp.ADOPTED] == max(total.values()) > total[stop41]
-    assert all(s[tp.ADOPTED] >= s[stop41] for s in scores.values())
+    total = {n: sum(s[n] for s in scores.values()) for n in (stop41, lying5, stop42, *com.values())}
+    assert total[stop42] == max(total.values()) > total[stop41]
+    assert all(s[stop42] >= s[stop41] for s in scores.values())
     handles = scores["scores_handles.md"]
     assert handles[com[0.015]] == handles[stop41] + 1 and handles[com[0.02]] == handles[stop41]
     assert all(s[c] == s[stop41] for name, s in scores.items() if name != "scores_handles.md" for c in com.values())
@@ -423,6 +427,52 @@ def test_the_pipeline_search_chose_today_s_lying_wide_section_on_its_five_sets(t
         assert sorted(obj.mesh().extents) == pytest.approx(sorted((d, d, length + shaft)), abs=1e-3)
         cylinder = vmgrasp.fit_template(obj.mesh()).best
         assert cylinder.kind == "cylinder" and cylinder.sizes["diameter"] == pytest.approx(d, abs=0.001)
+
+
+def test_the_oversize_sphere_was_chosen_on_generated_shapes_through_the_mesh_and_the_camera(tmp_path):
+    """PlacementRules.oversize_sphere (15 mm, stop 43): on the generated balls, spheroids and jars
+    just over the power sphere's largest (benchmarks/tune_oversize_sphere.py), with the mesh's fit
+    it holds the most trials (tied with 10 mm) and more than off; through the camera (the pipeline
+    search's oversize set) the most of its candidates; on the pipeline search's other five sets
+    it holds what stop 42's default does; the shapes are as declared, with their masses."""
+    import re
+
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_oversize_sphere")
+    assert PlacementRules().oversize_sphere == search.CANDIDATES["up to 15 mm over (chosen)"] == 0.015
+    text = (RESULTS / "tuning" / "oversize_sphere" / "scores.md").read_text()
+    trials = {m[1]: int(m[2]) for m in re.finditer(r"^\| (.+?) \|.* \| (\d+) of 50 \|$", text, re.M)}
+    assert set(trials) == set(search.CANDIDATES)
+    off, chosen = "off (not tried: too large for the hand)", "up to 15 mm over (chosen)"
+    assert trials[chosen] == max(trials.values()) > trials[off]
+
+    tp = _load_script("tune_pipeline")
+    stop42 = "a lying seen section up to 10 mm over the wrap's largest planned at it (adopted at stop 42)"
+    assert tp.CANDIDATES[tp.ADOPTED] == tp.PipelineSettings() == tp._oversize_sphere(0.015)
+    assert tp.CANDIDATES[stop42].rules.oversize_sphere == 0.0
+    files = ("scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md", "scores_handles.md")
+    scores = _pipeline_scores(tp, *files, "scores_oversize.md")
+    assert all(scores[f][tp.ADOPTED] == scores[f][stop42] for f in files)
+    oversize = scores["scores_oversize.md"]
+    assert oversize[tp.ADOPTED] == max(oversize.values()) > oversize[stop42]
+    # the sphere tried after every candidate within the hand's sizes ties with the mesh's fit and
+    # loses most of the gain through the camera, where one view often sees such a ball's top
+    # as a wide can's, under 12 cm
+    last = "up to 15 mm over, after every candidate within the hand's sizes"
+    assert search.CANDIDATES[last] == (0.015, False) and PlacementRules().oversize_sphere_ranked
+    assert trials[last] == trials[chosen]
+    camera_last = next(c for c in tp.CANDIDATES if c.endswith("after every candidate within the hand's sizes"))
+    assert not tp.CANDIDATES[camera_last].rules.oversize_sphere_ranked
+    assert oversize[camera_last] < oversize[tp.ADOPTED] - 10
+
+    shapes = tp.set_objects("oversize", tmp_path)
+    assert len(shapes) == len(search.SHAPES)
+    for obj, (kind, sizes, mass, category) in zip(shapes, search.SHAPES.values(), strict=True):
+        mesh = obj.mesh()
+        extents = sizes if kind == "spheroid" else (sizes[0], sizes[0], sizes[1])
+        np.testing.assert_allclose(mesh.extents, extents, atol=0.002)
+        assert obj.mass == mass and obj.category == category and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
 
 
 def test_the_large_sphere_search_chooses_today_s_threshold_on_generated_balls(tmp_path):
@@ -485,9 +535,10 @@ def test_the_clearance_search_pins_the_rules_it_was_run_with_and_its_mugs_have_h
     search = _load_script("tune_clearance")
     assert search.CANDIDATES["first that clears (today)"] == PlacementRules().preferred_clearance == 0.0
     # run before those rules (stop 34's wrapped boxes, stop 37's open thumb, stop 38's thick flat
-    # box, stop 40's wrap moved for a flattened section)
+    # box, stop 40's wrap moved for a flattened section, stop 43's oversize sphere)
     assert search.PINNED == {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
-                             "jitter_thumb": 0.0, "thick_box_sphere": 0.0, "section_far_share": 0.0}
+                             "jitter_thumb": 0.0, "thick_box_sphere": 0.0, "section_far_share": 0.0,
+                             "oversize_sphere": 0.0}
     mug = search.mug(tmp_path, "mug", 0.075, 0.09, 0.03)
     mesh = mug.mesh()
     assert len(mug.pieces) == 4 and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
@@ -598,7 +649,7 @@ def test_the_jitter_clearance_search_keeps_today_s_rule_on_the_clearance_search_
     search = _load_script("tune_jitter_clearance")
     # the search as it ran at stop 36: searching past, the registry's thumb; the stop-37 default does neither
     assert search.PINNED == {"jitter_search": True, "jitter_thumb": 0.0, "thick_box_sphere": 0.0,
-                             "section_far_share": 0.0}
+                             "section_far_share": 0.0, "oversize_sphere": 0.0}
     today = PlacementRules()
     assert not today.jitter_search and today.jitter_thumb > 0
     assert search.CANDIDATES["off: the nominal pose alone (stop 36)"] == (0, 0)
@@ -623,9 +674,10 @@ def test_the_thumb_open_search_chose_today_s_rule_and_its_before_is_the_rule_bef
 
     search = _load_script("tune_thumb_open")
     today = PlacementRules()
-    # run at stop 37, before stop 38's thick flat box rule and stop 40's wrap move, which it pins off
+    # run at stop 37, before stop 38's thick flat box rule, stop 40's wrap move and stop 43's oversize
+    # sphere, which it pins off
     assert search.CANDIDATES["0.3 rad further out where the corners need it (adopted)"] == dataclasses.replace(
-        today, thick_box_sphere=0.0, section_far_share=0.0)
+        today, thick_box_sphere=0.0, section_far_share=0.0, oversize_sphere=0.0)
     assert (today.jitter_shift, today.jitter_yaw) == (Jitter().shift, Jitter().yaw)
     assert (today.jitter_search, today.jitter_thumb) == (False, 0.3)
     before = search.CANDIDATES["the registry's (wrap THJ5 -0.7, sphere -0.4; before stop 37)"]

@@ -24,7 +24,9 @@ object (no per-object table):
    around its rim; the sphere's centre lies ``top_sphere_drop`` of its radius below the
    cylinder's top, so that the fingers close on the wall below the rim; it is approached
    as a sphere is, at ``top_sphere_headings`` headings (the open thumb meets a square
-   block's corners at some).
+   block's corners at some). A sphere, fitted or on such a top, up to ``oversize_sphere``
+   wider than the power sphere's largest (a 12.6 cm soccer ball) is planned at the
+   largest, the fingers closing a few millimetres deeper into it.
 2. **Approach**, tried in a fixed order of preference per kind; the first whose open hand
    clears the table by ``table_clearance`` and the object by ``object_clearance`` wins:
 
@@ -272,6 +274,18 @@ class PlacementRules:
             shapes in 109 / 110 / 111 / 108 of 175 trials against 24 in 109, and on the
             objects' tuning subset every floor holds 14 of 20 as today (the padlock 0, 2, 0
             and 1 of 5 against 0).
+        oversize_sphere: [m] a sphere up to this much wider than the power sphere's largest
+            (``Sphere.limits``, 12 cm), fitted or on a wide can's top (``top_sphere``), is
+            planned at the largest (0: off): the fingers then close a few millimetres deeper
+            into the ball than the squeeze asks, as they do into a ball fitted a few
+            millimetres small (a 12.6 cm soccer ball planned at 12 cm). Chosen at stop 43 on
+            generated balls, spheroids and jars of 12.2-13.5 cm (benchmarks/tune_oversize_sphere.py:
+            with the mesh's fit, 5 / 10 / 15 mm hold 11 / 13 / 13 of 50 trials against 5 off;
+            through the camera, benchmarks/tune_pipeline.py --set oversize, 17 / 22 / 29
+            against 11, one view seeing a large ball smaller than it is); most of the
+            failures left are the open thumb starting inside a ball over 12.5 cm.
+        oversize_sphere_ranked: such a sphere takes its place in the fit's ranking (False:
+            it is tried after every candidate within the hand's sizes).
         long_box_ratio: a flat box lying flat at least this many times as long as it is
             wide (rule 1) is taken by the fit's cylinder along its length, a handle
             wrapped at a table's edge as lying cylinders are, before its end is pinched,
@@ -336,6 +350,8 @@ class PlacementRules:
     thick_box_sphere: float = 0.025
     thick_box_sphere_below: float = 0.08
     thick_box_sphere_least: float = 0.0
+    oversize_sphere: float = 0.015
+    oversize_sphere_ranked: bool = True
 
 
 @dataclass(frozen=True)
@@ -438,13 +454,14 @@ TOP_SPHERE = "top of a wide cylinder, "
 def top_sphere(candidate: TemplateCandidate, object_pose: Pose, rules: PlacementRules) -> TemplateCandidate | None:
     """The sphere on the top of ``candidate``, a fitted cylinder too wide for the wrap, if
     it stands upright at ``object_pose`` (the object's frame in the world) and its diameter
-    is within the power sphere's (module docstring, rule 1); else None. The sphere is
+    is within the power sphere's, or at most ``rules.oversize_sphere`` over its largest
+    (then planned at the largest; module docstring, rule 1); else None. The sphere is
     in the object's frame, as the fit's candidates are."""
     if candidate.kind != "cylinder" or candidate.graspable:
         return None
     diameter, height = candidate.sizes["diameter"], candidate.sizes["height"]
     lo, hi = Sphere.limits["diameter"]
-    if not (Cylinder.limits["diameter"][1] < diameter and lo <= diameter <= hi):
+    if not (Cylinder.limits["diameter"][1] < diameter and lo <= diameter <= hi + rules.oversize_sphere):
         return None
     rot = candidate.pose.rotation
     up_world = object_pose.rotation @ rot[:, 2]
@@ -453,35 +470,60 @@ def top_sphere(candidate: TemplateCandidate, object_pose: Pose, rules: Placement
     axis = rot[:, 2] if up_world @ UP > 0 else -rot[:, 2]  # in the object's frame, pointing up
     centre = np.asarray(candidate.pose.position) + axis * (height / 2 - rules.top_sphere_drop * diameter / 2)
     held = candidate.reason.split("; not graspable: ")[0]
+    planned = f"; planned at the power sphere's largest, {hi * 100:g} cm (oversize_sphere)" if diameter > hi else ""
     return dataclasses.replace(
         candidate,
         kind="sphere",
-        sizes={"diameter": diameter},
+        sizes={"diameter": min(diameter, hi)},
         pose=Pose(tuple(float(v) for v in centre), candidate.pose.quaternion),
         graspable=True,
         derived_from="cylinder",
         reason=f"sphere on the top of an upright cylinder too wide to wrap (diameter {diameter * 100:.1f} cm, "
         f"the wrap's largest {Cylinder.limits['diameter'][1] * 100:g} cm), its centre "
-        f"{rules.top_sphere_drop * diameter / 2 * 1000:.0f} mm below the top; the {held}",
+        f"{rules.top_sphere_drop * diameter / 2 * 1000:.0f} mm below the top; the {held}{planned}",
+    )
+
+
+def oversize_sphere(candidate: TemplateCandidate, rules: PlacementRules) -> TemplateCandidate | None:
+    """``candidate``, a fitted sphere wider than the power sphere's largest by at most
+    ``rules.oversize_sphere``, planned at the largest (about the same centre); else None."""
+    hi = Sphere.limits["diameter"][1]
+    if candidate.kind != "sphere" or candidate.graspable:
+        return None
+    if not hi < candidate.sizes["diameter"] <= hi + rules.oversize_sphere:
+        return None
+    fitted = candidate.reason.split("; not graspable: ")[0]
+    return dataclasses.replace(
+        candidate,
+        sizes={"diameter": hi},
+        graspable=True,
+        reason=f"{fitted}; planned at the power sphere's largest, {hi * 100:g} cm, from "
+        f"{candidate.sizes['diameter'] * 100:.1f} cm (oversize_sphere)",
     )
 
 
 def placement_candidates(
     fit: TemplateFit, object_pose: Pose, rules: PlacementRules, kind: str | None = None
 ) -> list[TemplateCandidate]:
-    """The candidates :func:`place` tries, in order: the fit's graspable ones in its ranking,
+    """The candidates :func:`place` tries, in order: the fit's graspable ones in its ranking
+    (a sphere just over the power sphere's largest planned at it, :func:`oversize_sphere`),
     with an upright cylinder too wide for the wrap replaced by the sphere on its top
     (:func:`top_sphere`, when ``rules.top_sphere``) and the first cylinder moved ahead of a
     long flat box lying flat (``rules.long_box_ratio``) or of a box standing on edge
     (``rules.standing_box_wrap``), then the fit's sphere ahead of a thick flat box lying
     flat (``rules.thick_box_sphere``), enlarged to ``rules.thick_box_sphere_least``; only
     ``kind`` if given."""
-    out = []
-    for c in fit.candidates:
+    out, late = [], []
+    largest = Sphere.limits["diameter"][1]
+    for fitted in fit.candidates:
+        c = fitted
+        if not c.graspable and rules.oversize_sphere > 0:
+            c = oversize_sphere(c, rules) or c
         if not c.graspable and rules.top_sphere:
             c = top_sphere(c, object_pose, rules) or c
         if c.graspable and (kind is None or c.kind == kind):
-            out.append(c)
+            stretched = not fitted.graspable and fitted.sizes.get("diameter", 0.0) > largest
+            (late if stretched and not rules.oversize_sphere_ranked else out).append(c)
     wraps = [k for k, c in enumerate(out) if c.kind == "cylinder"]
     if wraps:  # the fit's cylinder ahead of a long flat box or a box standing on edge
         wrap = out[wraps[0]]
@@ -495,7 +537,7 @@ def placement_candidates(
         if spheres and thick and spheres[0] > thick[0]:
             out[spheres[0]] = _at_least(out[spheres[0]], rules.thick_box_sphere_least)
         _move_ahead(out, spheres, thick)
-    return out
+    return out + late
 
 
 def _at_least(sphere: TemplateCandidate, diameter: float) -> TemplateCandidate:
