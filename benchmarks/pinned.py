@@ -25,5 +25,6 @@ STOP43_PINNED = {"oversize_sphere": 0.0}
 """Before stop 43's sphere just over the power sphere's largest planned at it
 (``PlacementRules.oversize_sphere`` 0.015, benchmarks/tune_oversize_sphere.py). It adds a
 12 cm sphere to the placement candidates of an object whose fitted sphere, or upright
-cylinder, is 12-13.5 cm across (of the generated shapes only the pipeline search's plate with
-a block, as a last fallback), so every generated-shape search run before it pins it off."""
+cylinder, is 12-13.5 cm across (of the generated shapes' mesh fits only the pipeline search's
+plate with a block's, as a last fallback), so every generated-shape search run before it pins
+it off."""

@@ -53,14 +53,15 @@ SHAPES = {
 }
 """The generated shapes."""
 CANDIDATES = {
-    "off (not tried: too large for the hand)": 0.0,
-    "up to 5 mm over planned at 12 cm": 0.005,
-    "up to 10 mm over": 0.01,
-    "up to 15 mm over (chosen)": 0.015,
-    "up to 15 mm over, after every candidate within the hand's sizes": (0.015, False),
+    "off (not tried: too large for the hand)": {"oversize_sphere": 0.0},
+    "up to 5 mm over planned at 12 cm": {"oversize_sphere": 0.005},
+    "up to 10 mm over": {"oversize_sphere": 0.01},
+    "up to 15 mm over (chosen)": {"oversize_sphere": 0.015},
+    "up to 15 mm over, after every candidate within the hand's sizes": {"oversize_sphere": 0.015,
+                                                                       "oversize_sphere_ranked": False},
 }
-"""Candidate ``PlacementRules.oversize_sphere`` values [m] (with ``oversize_sphere_ranked``
-False where a pair: the sphere tried last, not in the fit's ranking)."""
+"""Candidate ``PlacementRules`` changes (``oversize_sphere`` [m]; ``oversize_sphere_ranked``
+False: the sphere tried after every candidate within the hand's sizes, not in the fit's ranking)."""
 OUT = Path(__file__).parent / "results" / "tuning" / "oversize_sphere" / "scores.md"
 
 
@@ -81,9 +82,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = {name: dataclasses.replace(PlacementRules(), oversize_sphere=v[0], oversize_sphere_ranked=v[1])
-             if isinstance(v, tuple) else dataclasses.replace(PlacementRules(), oversize_sphere=v)
-             for name, v in CANDIDATES.items()}  # fmt: skip
+    rules = {name: dataclasses.replace(PlacementRules(), **change) for name, change in CANDIDATES.items()}
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="vmgrasp-oversize-") as tmp:
         objects = [shape(Path(tmp), name, *spec) for name, spec in SHAPES.items()]

@@ -267,10 +267,12 @@ def _seen_com(fallbacks: tuple[float, ...]) -> PipelineSettings:
     return dataclasses.replace(_before_stop42(PipelineSettings()), seen_com_fallbacks=fallbacks)
 
 
-def _oversize_sphere(margin: float) -> PipelineSettings:
-    """Stop 42's pipeline with the placement rule's ``oversize_sphere`` at ``margin`` [m]."""
+def _oversize_sphere(margin: float, *, ranked: bool = True) -> PipelineSettings:
+    """Stop 42's pipeline with the placement rule's ``oversize_sphere`` at ``margin`` [m], in the
+    fit's ranking or (``ranked`` False) after every candidate within the hand's sizes."""
     s = _before_stop43(PipelineSettings())
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, oversize_sphere=margin))
+    rules = dataclasses.replace(s.rules, oversize_sphere=margin, oversize_sphere_ranked=ranked)
+    return dataclasses.replace(s, rules=rules)
 
 
 def _seen_sphere_cap(cap: float) -> PipelineSettings:
@@ -435,9 +437,9 @@ CANDIDATES = {
     # (15 mm adopted: on the oversize set 29 of 50 against 11 off, 17 at 5 mm and 22 at 10; the everyday objects'
     # search on the same shapes, benchmarks/tune_oversize_sphere.py, 13 of 50 at 10 and 15 mm against 5 off)
     ADOPTED: PipelineSettings(),
+    # measured, not adopted: tried after every candidate within the hand's sizes (13 of 50 on the oversize set)
     "a sphere up to 15 mm over the power sphere's largest planned at it, after every candidate within the hand's "
-    "sizes": dataclasses.replace(PipelineSettings(), rules=dataclasses.replace(PlacementRules(),
-                                                                             oversize_sphere_ranked=False)),
+    "sizes": _oversize_sphere(0.015, ranked=False),
 }
 
 

@@ -221,7 +221,9 @@ def test_a_lying_screwdriver_is_held_when_the_wrap_s_thumb_arrives_with_the_fing
 def test_an_object_too_large_for_the_hand_is_judged_not_refused():
     import vmgrasp
 
-    result = vmgrasp.grasp_object("ycb_mini_soccer_ball")  # a 12.6 cm ball; the sphere template stops at 12 cm
+    # a teapot fitted as a 14.3 cm sphere; the sphere template stops at 12 cm, 13.5 with the placement's
+    # oversize margin (PlacementRules.oversize_sphere)
+    result = vmgrasp.grasp_object("cdb_teapot")
     assert result.outcome.status == "failure" and result.plan is None
     assert "no fitted template is within what the hand can grasp (the best, a sphere: diameter" in result.outcome.reason
 

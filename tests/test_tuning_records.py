@@ -440,7 +440,8 @@ def test_the_oversize_sphere_was_chosen_on_generated_shapes_through_the_mesh_and
     from vmgrasp.sweeps.placement import PlacementRules
 
     search = _load_script("tune_oversize_sphere")
-    assert PlacementRules().oversize_sphere == search.CANDIDATES["up to 15 mm over (chosen)"] == 0.015
+    assert PlacementRules().oversize_sphere == search.CANDIDATES["up to 15 mm over (chosen)"]["oversize_sphere"]
+    assert PlacementRules().oversize_sphere == 0.015
     text = (RESULTS / "tuning" / "oversize_sphere" / "scores.md").read_text()
     trials = {m[1]: int(m[2]) for m in re.finditer(r"^\| (.+?) \|.* \| (\d+) of 50 \|$", text, re.M)}
     assert set(trials) == set(search.CANDIDATES)
@@ -460,7 +461,8 @@ def test_the_oversize_sphere_was_chosen_on_generated_shapes_through_the_mesh_and
     # loses most of the gain through the camera, where one view often sees such a ball's top
     # as a wide can's, under 12 cm
     last = "up to 15 mm over, after every candidate within the hand's sizes"
-    assert search.CANDIDATES[last] == (0.015, False) and PlacementRules().oversize_sphere_ranked
+    assert search.CANDIDATES[last] == {"oversize_sphere": 0.015, "oversize_sphere_ranked": False}
+    assert PlacementRules().oversize_sphere_ranked
     assert trials[last] == trials[chosen]
     camera_last = next(c for c in tp.CANDIDATES if c.endswith("after every candidate within the hand's sizes"))
     assert not tp.CANDIDATES[camera_last].rules.oversize_sphere_ranked

@@ -283,7 +283,8 @@ class PlacementRules:
             with the mesh's fit, 5 / 10 / 15 mm hold 11 / 13 / 13 of 50 trials against 5 off;
             through the camera, benchmarks/tune_pipeline.py --set oversize, 17 / 22 / 29
             against 11, one view seeing a large ball smaller than it is); most of the
-            failures left are the open thumb starting inside a ball over 12.5 cm.
+            failed trials left start with the open thumb inside the object (the 12 cm
+            pre-grasp is the widest the power sphere opens).
         oversize_sphere_ranked: such a sphere takes its place in the fit's ranking (False:
             it is tried after every candidate within the hand's sizes).
         long_box_ratio: a flat box lying flat at least this many times as long as it is
