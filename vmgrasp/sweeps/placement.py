@@ -462,7 +462,7 @@ def top_sphere(candidate: TemplateCandidate, object_pose: Pose, rules: Placement
         return None
     diameter, height = candidate.sizes["diameter"], candidate.sizes["height"]
     lo, hi = Sphere.limits["diameter"]
-    if not (Cylinder.limits["diameter"][1] < diameter and lo <= diameter <= hi + rules.oversize_sphere):
+    if not (Cylinder.limits["diameter"][1] < diameter and lo <= diameter):
         return None
     rot = candidate.pose.rotation
     up_world = object_pose.rotation @ rot[:, 2]
@@ -471,23 +471,24 @@ def top_sphere(candidate: TemplateCandidate, object_pose: Pose, rules: Placement
     axis = rot[:, 2] if up_world @ UP > 0 else -rot[:, 2]  # in the object's frame, pointing up
     centre = np.asarray(candidate.pose.position) + axis * (height / 2 - rules.top_sphere_drop * diameter / 2)
     held = candidate.reason.split("; not graspable: ")[0]
-    planned = f"; planned at the power sphere's largest, {hi * 100:g} cm (oversize_sphere)" if diameter > hi else ""
-    return dataclasses.replace(
+    sphere = dataclasses.replace(
         candidate,
         kind="sphere",
-        sizes={"diameter": min(diameter, hi)},
+        sizes={"diameter": diameter},
         pose=Pose(tuple(float(v) for v in centre), candidate.pose.quaternion),
-        graspable=True,
+        graspable=diameter <= hi,
         derived_from="cylinder",
         reason=f"sphere on the top of an upright cylinder too wide to wrap (diameter {diameter * 100:.1f} cm, "
         f"the wrap's largest {Cylinder.limits['diameter'][1] * 100:g} cm), its centre "
-        f"{rules.top_sphere_drop * diameter / 2 * 1000:.0f} mm below the top; the {held}{planned}",
+        f"{rules.top_sphere_drop * diameter / 2 * 1000:.0f} mm below the top; the {held}",
     )
+    return sphere if sphere.graspable else oversize_sphere(sphere, rules)
 
 
 def oversize_sphere(candidate: TemplateCandidate, rules: PlacementRules) -> TemplateCandidate | None:
-    """``candidate``, a fitted sphere wider than the power sphere's largest by at most
-    ``rules.oversize_sphere``, planned at the largest (about the same centre); else None."""
+    """``candidate``, a sphere (fitted, or on a wide can's top: :func:`top_sphere`) wider than
+    the power sphere's largest by at most ``rules.oversize_sphere``, planned at the largest
+    (about the same centre); else None."""
     hi = Sphere.limits["diameter"][1]
     if candidate.kind != "sphere" or candidate.graspable:
         return None
