@@ -28,3 +28,10 @@ STOP43_PINNED = {"oversize_sphere": 0.0}
 cylinder, is 12-13.5 cm across (of the generated shapes' mesh fits only the pipeline search's
 plate with a block's, as a last fallback), so every generated-shape search run before it pins
 it off."""
+
+STOP44_PINNED = {"oversize_centre_height": 0.0}
+"""Before stop 44's oversize sphere placed further out along the open fingers
+(``PlacementRules.oversize_centre_height``, benchmarks/tune_oversize_sphere.py). It moves only
+the pre-grasp of a sphere planned by ``oversize_sphere``, which every generated-shape search run
+before stop 43 pins off (``STOP43_PINNED``); stop 43's candidates of the oversize search pin
+it."""

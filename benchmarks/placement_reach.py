@@ -34,8 +34,9 @@ from vmgrasp.sweeps.placement import Placement, PlacementRules, place
 
 
 def _key(p: Placement | None) -> tuple | None:
-    """What a batch's trials depend on: the template (kind, sizes, pose) and the approach."""
-    return None if p is None else (p.template, p.approach, p.support)
+    """What a batch's trials depend on: the template (kind, sizes, pose), the approach and the
+    placement's own pre-grasp fields (a ball's centre along the fingers, the thumb turned out)."""
+    return None if p is None else (p.template, p.approach, p.support, tuple(sorted(p.pregrasp.items())))
 
 
 def reach(objects: list[str], changes: dict) -> list[tuple[str, Placement | None, Placement | None]]:

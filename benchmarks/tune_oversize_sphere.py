@@ -31,7 +31,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP44_PINNED  # benchmarks/ is on the path when this file is run as a script
+from tune_large_sphere import score, write_held_table
 from tune_pipeline import slug
 
 import vmgrasp
@@ -53,15 +54,27 @@ SHAPES = {
 }
 """The generated shapes."""
 CANDIDATES = {
-    "off (not tried: too large for the hand)": {"oversize_sphere": 0.0},
-    "up to 5 mm over planned at 12 cm": {"oversize_sphere": 0.005},
-    "up to 10 mm over": {"oversize_sphere": 0.01},
-    "up to 15 mm over (chosen)": {"oversize_sphere": 0.015},
+    "off (not tried: too large for the hand)": {"oversize_sphere": 0.0, **STOP44_PINNED},
+    "up to 5 mm over planned at 12 cm": {"oversize_sphere": 0.005, **STOP44_PINNED},
+    "up to 10 mm over": {"oversize_sphere": 0.01, **STOP44_PINNED},
+    "up to 15 mm over (chosen at stop 43)": {"oversize_sphere": 0.015, **STOP44_PINNED},
     "up to 15 mm over, after every candidate within the hand's sizes": {"oversize_sphere": 0.015,
-                                                                       "oversize_sphere_ranked": False},
+                                                                       "oversize_sphere_ranked": False,
+                                                                       **STOP44_PINNED},
+    # stop 44: the oversize sphere's centre further out along the open fingers than the registry's 8 cm
+    "up to 15 mm over, its centre 8.25 cm along the fingers": {"oversize_sphere": 0.015,
+                                                              "oversize_centre_height": 0.0825},
+    "up to 15 mm over, its centre 8.5 cm along the fingers": {"oversize_sphere": 0.015,
+                                                             "oversize_centre_height": 0.085},
+    "up to 15 mm over, its centre 8.75 cm along the fingers (chosen)": {"oversize_sphere": 0.015,
+                                                              "oversize_centre_height": 0.0875},
+    "up to 15 mm over, its centre 9 cm along the fingers": {"oversize_sphere": 0.015,
+                                                           "oversize_centre_height": 0.09},
 }
 """Candidate ``PlacementRules`` changes (``oversize_sphere`` [m]; ``oversize_sphere_ranked``
-False: the sphere tried after every candidate within the hand's sizes, not in the fit's ranking)."""
+False: the sphere tried after every candidate within the hand's sizes, not in the fit's ranking;
+``oversize_centre_height`` [m], stop 44: the oversize sphere's centre along the open fingers,
+0 the registry's 8 cm, pinned so for stop 43's candidates)."""
 OUT = Path(__file__).parent / "results" / "tuning" / "oversize_sphere" / "scores.md"
 
 

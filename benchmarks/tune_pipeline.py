@@ -45,7 +45,7 @@ from vmgrasp.sweeps.table import truncate_torn_tail
 
 SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
-ADOPTED = "a sphere up to 15 mm over the power sphere's largest planned at it (adopted)"
+ADOPTED = "an oversize sphere's centre 8.75 cm along the fingers (adopted)"
 """Today's defaults (stop 43), the candidate whose settings are ``PipelineSettings()``."""
 COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
@@ -124,6 +124,10 @@ STOP43_REPR = (", oversize_sphere_ranked=True", ", oversize_sphere=0.0")
 """The placement rule's stop-43 fields (a sphere just over the power sphere's largest planned at
 it, in the fit's ranking) where they keep the earlier behaviour (left out of the key as
 ``STOP32_REPR`` is)."""
+STOP44_REPR = (", thick_box_centre_height=0.0", ", oversize_centre_height=0.0")
+"""The placement rule's stop-44 fields (the thick-box rule's sphere placed along the fingers on its
+own, searched and not adopted; the oversize sphere's centre along the fingers) where they keep
+the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
 
 
 STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
@@ -163,9 +167,20 @@ planned at it), off: the candidates compared before it keep their meaning (their
 ``STOP43_REPR``'s, left out of the key)."""
 
 
+STOP43_RULES = {"oversize_centre_height": 0.0}
+"""The placement rule's stop-44 choice (the oversize sphere's centre further out along the open
+fingers), off (the registry's 8 cm): the candidates compared before it keep their meaning (their
+repr is then ``STOP44_REPR``'s, left out of the key)."""
+
+
+def _before_stop44(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-44 oversize sphere's centre at the registry's."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP43_RULES))
+
+
 def _before_stop43(s: PipelineSettings) -> PipelineSettings:
-    """``s`` with the placement rule's stop-43 oversize sphere off."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP42_RULES))
+    """``s`` with the placement rule's stop-43 oversize sphere off (and stop 44's centre)."""
+    return _before_stop44(dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP42_RULES)))
 
 
 def _before_stop42(s: PipelineSettings) -> PipelineSettings:
@@ -273,6 +288,12 @@ def _oversize_sphere(margin: float, *, ranked: bool = True) -> PipelineSettings:
     s = _before_stop43(PipelineSettings())
     rules = dataclasses.replace(s.rules, oversize_sphere=margin, oversize_sphere_ranked=ranked)
     return dataclasses.replace(s, rules=rules)
+
+
+def _oversize_centre(height: float) -> PipelineSettings:
+    """Stop 43's pipeline with the placement rule's ``oversize_centre_height`` at ``height`` [m]."""
+    s = _before_stop44(PipelineSettings())
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, oversize_centre_height=height))
 
 
 def _seen_sphere_cap(cap: float) -> PipelineSettings:
@@ -436,10 +457,21 @@ CANDIDATES = {
     "a sphere up to 10 mm over the power sphere's largest planned at it": _oversize_sphere(0.01),
     # (15 mm adopted: on the oversize set 29 of 50 against 11 off, 17 at 5 mm and 22 at 10; the everyday objects'
     # search on the same shapes, benchmarks/tune_oversize_sphere.py, 13 of 50 at 10 and 15 mm against 5 off)
-    ADOPTED: PipelineSettings(),
+    "a sphere up to 15 mm over the power sphere's largest planned at it (adopted at stop 43)": _before_stop44(
+        PipelineSettings()
+    ),
     # measured, not adopted: tried after every candidate within the hand's sizes (13 of 50 on the oversize set)
     "a sphere up to 15 mm over the power sphere's largest planned at it, after every candidate within the hand's "
     "sizes": _oversize_sphere(0.015, ranked=False),
+    # stop 44: the oversize sphere's centre N cm along the open fingers instead of the registry's 8 cm
+    # (PlacementRules.oversize_centre_height; the everyday objects' search on the same shapes,
+    # benchmarks/tune_oversize_sphere.py)
+    "an oversize sphere's centre 8.25 cm along the fingers": _oversize_centre(0.0825),
+    "an oversize sphere's centre 8.5 cm along the fingers": _oversize_centre(0.085),
+    # (8.75 cm adopted: the most trials on the oversize set, 29 of 50 against 28, 28 and 25, and with the mesh's
+    # fit, benchmarks/tune_oversize_sphere.py, 30 of 50 against 21, 27 and 22; stop 43's 8 cm 29 and 13)
+    ADOPTED: PipelineSettings(),
+    "an oversize sphere's centre 9 cm along the fingers": _oversize_centre(0.09),
 }
 
 
@@ -690,13 +722,13 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP43_REPR``, ``STOP42_REPR``, ``STOP41_REPR``, ``STOP40_REPR``, ``STOP39_REPR``, ``STOP38_REPR``,
-    ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``, ``STOP33_REPR`` and ``STOP32_REPR``) that
-    keys its cached trials."""
+    less ``STOP44_REPR``, ``STOP43_REPR``, ``STOP42_REPR``, ``STOP41_REPR``, ``STOP40_REPR``,
+    ``STOP39_REPR``, ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``,
+    ``STOP33_REPR`` and ``STOP32_REPR``) that keys its cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    stops = (*STOP43_REPR, STOP42_REPR, STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR, STOP37_REPR, STOP36_REPR,
-             *STOP34_REPR, STOP33_REPR, STOP32_REPR)  # fmt: skip
+    stops = (*STOP44_REPR, *STOP43_REPR, STOP42_REPR, STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR,
+             STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR)  # fmt: skip
     for part in stops:
         text = text.replace(part, "")
     return hashlib.sha256(text.encode()).hexdigest()[:16]

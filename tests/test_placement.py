@@ -23,7 +23,9 @@ from vmgrasp.sweeps.placement import (
     PlacementRules,
     PlanSettings,
     oversize_sphere,
+    place,
     placement_candidates,
+    thick_box_sphere,
     top_sphere,
 )
 
@@ -465,6 +467,30 @@ def test_a_ball_or_a_can_just_over_the_power_sphere_s_largest_is_planned_at_it(t
     assert top_sphere(can.candidate("cylinder"), Pose(), PlacementRules(oversize_sphere=0.0)) is None
 
 
+def test_an_oversize_sphere_lies_further_out_along_the_fingers_than_the_registry_s(tmp_path):
+    """PlacementRules.oversize_centre_height (8.75 cm): a sphere planned at 12 cm from a larger
+    fitted one, a ball's or a wide jar's top, is planned with its centre that far along the open
+    fingers (the registry's 8 cm, off); an 11 cm ball within the hand's sizes keeps the registry's."""
+    rules = PlacementRules()
+    assert rules.oversize_centre_height == 0.0875
+    fits = {}
+    for d in (0.11, 0.126):
+        ball = trimesh.creation.icosphere(subdivisions=3, radius=d / 2)
+        ball.apply_translation((0, 0, d / 2))
+        obj = vmgrasp.objects.load(_export(ball, tmp_path / f"ball{d}.stl"))
+        fits[d] = (vmgrasp.fit_template(obj.mesh()), obj.real_object(Pose()))
+    large = place(*fits[0.126])
+    assert large.template.diameter == 0.12 and large.pregrasp["centre_height"] == 0.0875
+    assert large.plan(PlanSettings()).pregrasp["centre_height"] == 0.0875
+    assert "centre_height" not in place(*fits[0.126], rules=PlacementRules(oversize_centre_height=0.0)).pregrasp
+    within = place(*fits[0.11])
+    assert within.template.diameter == pytest.approx(0.11, abs=0.002) and "centre_height" not in within.pregrasp
+    assert within.plan(PlanSettings()).pregrasp["centre_height"] == 0.08
+    jar = vmgrasp.objects.load(_upright_cylinder(tmp_path / "jar.stl", 0.125, 0.10))
+    top = place(vmgrasp.fit_template(jar.mesh()), jar.real_object(Pose()))
+    assert top.approach.startswith(TOP_SPHERE) and top.pregrasp["centre_height"] == 0.0875
+
+
 def test_the_shipped_mini_soccer_ball_is_planned_at_12_cm_and_lifted():
     result = vmgrasp.grasp_object("ycb_mini_soccer_ball")  # its fitted sphere 12.6 cm
     assert result.template.kind == "sphere" and result.template.sizes == {"diameter": 0.12}
@@ -735,6 +761,25 @@ def test_the_thick_box_rule_s_sphere_is_enlarged_to_its_floor_only_where_it_move
     ball = vmgrasp.fit_template(golf.mesh())
     first = placement_candidates(ball, golf.real_object(Pose()).pose, PlacementRules(thick_box_sphere_least=0.065))[0]
     assert first.kind == "sphere" and first.sizes["diameter"] < 0.045
+
+
+def test_the_thick_box_rule_s_sphere_takes_its_own_centre_height_and_a_ball_keeps_the_small_ball_s():
+    # thick_box_centre_height (off by default: searched and not adopted at stop 44) places the sphere
+    # the thick-box rule moves ahead of the padlock's flat box along the fingers on its own; the golf
+    # ball, whose fit ranks its sphere first, is not the rule's and keeps ball_centre_height
+    assert PlacementRules().thick_box_centre_height == 0.0
+    padlock, golf = vmgrasp.objects.load("ycb_padlock"), vmgrasp.objects.load("ycb_golf_ball")
+    fit, real = vmgrasp.fit_template(padlock.mesh()), padlock.real_object(Pose())
+    moved = thick_box_sphere(fit, real.pose, PlacementRules())
+    assert moved is placement_candidates(fit, real.pose, PlacementRules())[0]
+    assert moved.kind == "sphere" and fit.candidates[0].kind == "box"
+    assert thick_box_sphere(fit, real.pose, PlacementRules(thick_box_sphere=0.0)) is None
+    ball = vmgrasp.fit_template(golf.mesh())
+    assert thick_box_sphere(ball, golf.real_object(Pose()).pose, PlacementRules()) is None
+    own = PlacementRules(thick_box_centre_height=0.10)
+    assert place(fit, real).pregrasp["centre_height"] == 0.11
+    assert place(fit, real, rules=own).pregrasp["centre_height"] == 0.10
+    assert place(ball, golf.real_object(Pose()), rules=own).pregrasp["centre_height"] == 0.11
 
 
 def _placed_prism(folder, width: float, depth: float, height: float, **rules):

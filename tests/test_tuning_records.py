@@ -259,8 +259,9 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
 
 
 def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
-    """stop 39's, stop 40's and stop 43's candidates, run into benchmarks/results/tuning/objects_stop39/,
-    objects_stop40/ and objects_stop43/, keep their folders' keys (the candidates run before the stop's
+    """stop 39's, stop 40's, stop 43's and stop 44's candidates, run into
+    benchmarks/results/tuning/objects_stop39/, objects_stop40/, objects_stop43/ and objects_stop44/,
+    keep their folders' keys (the candidates run before the stop's
     default changed pin the earlier rule, whose off values are left out of the key)."""
     import tomllib
 
@@ -280,8 +281,10 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     assert {f.rsplit("-", 1)[1] for f in stop40 if f.startswith("oversize_before-")} == {
         f.rsplit("-", 1)[1] for f in stop39 if f.startswith("section_far_50-")}
     stop43 = {p.name for p in (tuning / "objects_stop43").iterdir() if p.is_dir()}
-    assert {f.rsplit("-", 1)[0] for f in stop43} == {"chosen"} and spec["candidate"]["chosen"].get("chosen")
-    for folder in stop39 | stop40 | stop43:
+    assert {f.rsplit("-", 1)[0] for f in stop43} == {"oversize_centre_before"}
+    stop44 = {p.name for p in (tuning / "objects_stop44").iterdir() if p.is_dir()}
+    assert {f.rsplit("-", 1)[0] for f in stop44} == {"chosen"} and spec["candidate"]["chosen"].get("chosen")
+    for folder in stop39 | stop40 | stop43 | stop44:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
         settings = PlanSettings(pregrasp=cand.get("pregrasp", {}), overrides=cand.get("params", {}))
@@ -432,41 +435,51 @@ def test_the_pipeline_search_chose_today_s_lying_wide_section_on_its_five_sets(t
 def test_the_oversize_sphere_was_chosen_on_generated_shapes_through_the_mesh_and_the_camera(tmp_path):
     """PlacementRules.oversize_sphere (15 mm, stop 43): on the generated balls, spheroids and jars
     just over the power sphere's largest (benchmarks/tune_oversize_sphere.py), with the mesh's fit
-    it holds the most trials (tied with 10 mm) and more than off; through the camera (the pipeline
-    search's oversize set) the most of its candidates; on the pipeline search's other five sets
-    it holds what stop 42's default does; the shapes are as declared, with their masses."""
+    it holds the most trials of stop 43's candidates (tied with 10 mm) and more than off; through
+    the camera (the pipeline search's oversize set) the most of them; on the pipeline search's
+    other five sets it holds what stop 42's default does; the shapes are as declared, with their
+    masses. Stop 43's candidates pin stop 44's centre at the registry's."""
     import re
 
     from vmgrasp.sweeps.placement import PlacementRules
 
     search = _load_script("tune_oversize_sphere")
-    assert PlacementRules().oversize_sphere == search.CANDIDATES["up to 15 mm over (chosen)"]["oversize_sphere"]
-    assert PlacementRules().oversize_sphere == 0.015
+    pinned = _load_script("pinned")
+    chosen = "up to 15 mm over (chosen at stop 43)"
+    assert PlacementRules().oversize_sphere == search.CANDIDATES[chosen]["oversize_sphere"] == 0.015
+    assert search.CANDIDATES[chosen] == {"oversize_sphere": 0.015, **pinned.STOP44_PINNED}
+    assert pinned.STOP44_PINNED == {"oversize_centre_height": 0.0}
     text = (RESULTS / "tuning" / "oversize_sphere" / "scores.md").read_text()
     trials = {m[1]: int(m[2]) for m in re.finditer(r"^\| (.+?) \|.* \| (\d+) of 50 \|$", text, re.M)}
     assert set(trials) == set(search.CANDIDATES)
-    off, chosen = "off (not tried: too large for the hand)", "up to 15 mm over (chosen)"
-    assert trials[chosen] == max(trials.values()) > trials[off]
+    stop43 = {c: n for c, n in trials.items() if search.CANDIDATES[c].get("oversize_centre_height") == 0.0}
+    assert len(stop43) == 5
+    off = "off (not tried: too large for the hand)"
+    assert trials[chosen] == max(stop43.values()) > trials[off]
 
     tp = _load_script("tune_pipeline")
     stop42 = "a lying seen section up to 10 mm over the wrap's largest planned at it (adopted at stop 42)"
-    assert tp.CANDIDATES[tp.ADOPTED] == tp.PipelineSettings() == tp._oversize_sphere(0.015)
+    adopted = "a sphere up to 15 mm over the power sphere's largest planned at it (adopted at stop 43)"
+    assert tp.CANDIDATES[adopted] == tp._before_stop44(tp.PipelineSettings()) == tp._oversize_sphere(0.015)
+    assert tp.CANDIDATES[adopted].rules.oversize_centre_height == 0.0
     assert tp.CANDIDATES[stop42].rules.oversize_sphere == 0.0
     files = ("scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md", "scores_handles.md")
     scores = _pipeline_scores(tp, *files, "scores_oversize.md")
-    assert all(scores[f][tp.ADOPTED] == scores[f][stop42] for f in files)
+    assert all(scores[f][adopted] == scores[f][stop42] for f in files)
     oversize = scores["scores_oversize.md"]
-    assert oversize[tp.ADOPTED] == max(oversize.values()) > oversize[stop42]
+    camera43 = {c: n for c, n in oversize.items() if tp.CANDIDATES[c].rules.oversize_centre_height == 0.0}
+    assert oversize[adopted] == max(camera43.values()) > oversize[stop42]
     # the sphere tried after every candidate within the hand's sizes ties with the mesh's fit and
     # loses most of the gain through the camera, where one view often sees such a ball's top
     # as a wide can's, under 12 cm
     last = "up to 15 mm over, after every candidate within the hand's sizes"
-    assert search.CANDIDATES[last] == {"oversize_sphere": 0.015, "oversize_sphere_ranked": False}
+    assert search.CANDIDATES[last] == {"oversize_sphere": 0.015, "oversize_sphere_ranked": False,
+                                       **pinned.STOP44_PINNED}  # fmt: skip
     assert PlacementRules().oversize_sphere_ranked
     assert trials[last] == trials[chosen]
     camera_last = next(c for c in tp.CANDIDATES if c.endswith("after every candidate within the hand's sizes"))
     assert not tp.CANDIDATES[camera_last].rules.oversize_sphere_ranked
-    assert oversize[camera_last] < oversize[tp.ADOPTED] - 10
+    assert oversize[camera_last] < oversize[adopted] - 10
 
     shapes = tp.set_objects("oversize", tmp_path)
     assert len(shapes) == len(search.SHAPES)
@@ -475,6 +488,56 @@ def test_the_oversize_sphere_was_chosen_on_generated_shapes_through_the_mesh_and
         extents = sizes if kind == "spheroid" else (sizes[0], sizes[0], sizes[1])
         np.testing.assert_allclose(mesh.extents, extents, atol=0.002)
         assert obj.mass == mass and obj.category == category and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_oversize_sphere_s_centre_was_chosen_on_the_same_shapes_through_the_mesh_and_the_camera():
+    """PlacementRules.oversize_centre_height (8.75 cm, stop 44): on the oversize shapes it holds the
+    most trials of every candidate with the mesh's fit and through the camera, more than stop 43's
+    registry centre with the mesh's fit; on the pipeline search's other five sets it holds what stop
+    43's default does."""
+    import re
+
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_oversize_sphere")
+    chosen = "up to 15 mm over, its centre 8.75 cm along the fingers (chosen)"
+    assert PlacementRules().oversize_centre_height == search.CANDIDATES[chosen]["oversize_centre_height"] == 0.0875
+    text = (RESULTS / "tuning" / "oversize_sphere" / "scores.md").read_text()
+    trials = {m[1]: int(m[2]) for m in re.finditer(r"^\| (.+?) \|.* \| (\d+) of 50 \|$", text, re.M)}
+    assert trials[chosen] == max(trials.values()) > trials["up to 15 mm over (chosen at stop 43)"]
+    centres = [c for c in search.CANDIDATES if "its centre" in c]
+    assert len(centres) == 4 and all(trials[c] > trials["up to 15 mm over (chosen at stop 43)"] for c in centres)
+
+    tp = _load_script("tune_pipeline")
+    adopted43 = "a sphere up to 15 mm over the power sphere's largest planned at it (adopted at stop 43)"
+    assert tp.ADOPTED == "an oversize sphere's centre 8.75 cm along the fingers (adopted)"
+    assert tp.CANDIDATES[tp.ADOPTED] == tp.PipelineSettings() == tp._oversize_centre(0.0875)
+    files = ("scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md", "scores_handles.md")
+    scores = _pipeline_scores(tp, *files, "scores_oversize.md")
+    assert all(scores[f][tp.ADOPTED] == scores[f][adopted43] for f in files)
+    oversize = scores["scores_oversize.md"]
+    assert oversize[tp.ADOPTED] == max(oversize.values()) >= oversize[adopted43]
+
+
+def test_the_thick_box_rule_s_sphere_s_own_centre_was_searched_and_not_adopted():
+    """PlacementRules.thick_box_centre_height (stop 44, off): on the generated thick flat shapes
+    (benchmarks/tune_thick_centre.py) no centre holds more trials or more shapes than the small
+    ball's 11 cm, which reproduces the thick-box search's chosen score."""
+    import re
+
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_thick_centre")
+    before = "as a small ball, 11 cm (before)"
+    assert PlacementRules().thick_box_centre_height == search.CANDIDATES[before] == 0.0
+    rows = re.findall(r"^\| (.+?) \|.* \| (\d+) of 35 \| (\d+) of 175 \|$",
+                      (RESULTS / "tuning" / "thick_centre" / "scores.md").read_text(), re.M)  # fmt: skip
+    held = {name: (int(shapes), int(n)) for name, shapes, n in rows}
+    assert set(held) == set(search.CANDIDATES)
+    assert all(held[c] <= held[before] for c in held)
+    thick = re.findall(r"^\| 2\.5 cm, sphere under 8 cm \(chosen\) \|.* \| (\d+) of 35 \| (\d+) of 175 \|$",
+                       (RESULTS / "tuning" / "thick_box" / "scores.md").read_text(), re.M)  # fmt: skip
+    assert [tuple(map(int, t)) for t in thick] == [held[before]]
 
 
 def test_the_large_sphere_search_chooses_today_s_threshold_on_generated_balls(tmp_path):

@@ -26,7 +26,9 @@ object (no per-object table):
    as a sphere is, at ``top_sphere_headings`` headings (the open thumb meets a square
    block's corners at some). A sphere, fitted or on such a top, up to ``oversize_sphere``
    wider than the power sphere's largest (a 12.6 cm soccer ball) is planned at the
-   largest, the fingers closing a few millimetres deeper into it.
+   largest, the fingers closing a few millimetres deeper into it, with its centre
+   ``oversize_centre_height`` along the open fingers (the thumb clears a ball wider than the
+   pre-grasp opens for).
 2. **Approach**, tried in a fixed order of preference per kind; the first whose open hand
    clears the table by ``table_clearance`` and the object by ``object_clearance`` wins:
 
@@ -274,6 +276,18 @@ class PlacementRules:
             shapes in 109 / 110 / 111 / 108 of 175 trials against 24 in 109, and on the
             objects' tuning subset every floor holds 14 of 20 as today (the padlock 0, 2, 0
             and 1 of 5 against 0).
+        thick_box_centre_height: [m] the sphere the thick-box rule moves ahead of a thick
+            flat box (:func:`thick_box_sphere`) is planned with its centre this far along the
+            open fingers instead of ``ball_centre_height`` (0: as a small ball is, 11 cm;
+            a ball whose fit ranks its sphere first is not the rule's). A flat body's sphere
+            reaches far below it, into the table, where a ball's lower half is. Searched at
+            stop 44 and not adopted: on the generated thick flat shapes
+            (benchmarks/tune_thick_centre.py; the rule takes a sphere for 24 of the 35)
+            9.5 / 10 / 10.5 cm hold 23 / 24 / 22 shapes in 109 / 109 / 108 of 175 trials
+            against 24 in 109 as a small ball; 8 / 9 / 12 cm 59 / 87 / 87. 22 of the same shapes
+            under other names, so with other seeded jitters, held 61 and 67 of 110 trials
+            at 11 and 10 cm in an uncommitted probe: gains of a few trials are within the
+            trials' noise.
         oversize_sphere: [m] a sphere up to this much wider than the power sphere's largest
             (``Sphere.limits``, 12 cm), fitted or on a wide can's top (``top_sphere``), is
             planned at the largest (0: off): the fingers then close a few millimetres deeper
@@ -287,6 +301,14 @@ class PlacementRules:
             pre-grasp is the widest the power sphere opens).
         oversize_sphere_ranked: such a sphere takes its place in the fit's ranking (False:
             it is tried after every candidate within the hand's sizes).
+        oversize_centre_height: [m] such a sphere is planned with its centre this far along
+            the open fingers (``PowerSpherePregrasp.centre_height``, the placement's own
+            pre-grasp; 0: the registry's 8 cm): the open hand stands further back along the
+            fingers, and the thumb clears a ball wider than the 12 cm the pre-grasp opens for.
+            Chosen at stop 44 on stop 43's generated shapes: with the mesh's fit 8.25 / 8.5 /
+            8.75 / 9 cm hold 21 / 27 / 30 / 22 of 50 trials against 13 at 8 cm; through the
+            camera (``--set oversize``) 28 / 28 / 29 / 25 against 29, a seen ball mostly
+            planned within the hand's sizes.
         long_box_ratio: a flat box lying flat at least this many times as long as it is
             wide (rule 1) is taken by the fit's cylinder along its length, a handle
             wrapped at a table's edge as lying cylinders are, before its end is pinched,
@@ -351,8 +373,10 @@ class PlacementRules:
     thick_box_sphere: float = 0.025
     thick_box_sphere_below: float = 0.08
     thick_box_sphere_least: float = 0.0
+    thick_box_centre_height: float = 0.0
     oversize_sphere: float = 0.015
     oversize_sphere_ranked: bool = True
+    oversize_centre_height: float = 0.0875
 
 
 @dataclass(frozen=True)
@@ -515,7 +539,37 @@ def placement_candidates(
     (``rules.standing_box_wrap``), then the fit's sphere ahead of a thick flat box lying
     flat (``rules.thick_box_sphere``), enlarged to ``rules.thick_box_sphere_least``; only
     ``kind`` if given."""
-    out, late = [], []
+    return _ranked(fit, object_pose, rules, kind).candidates
+
+
+def thick_box_sphere(
+    fit: TemplateFit, object_pose: Pose, rules: PlacementRules, kind: str | None = None
+) -> TemplateCandidate | None:
+    """The sphere the thick-box rule moves ahead of a thick flat box lying flat (as
+    :func:`placement_candidates` returns it), or None when the rule moves none (the fit
+    already ranks its sphere first, say: a ball, not a flat object)."""
+    return _ranked(fit, object_pose, rules, kind).thick_box_sphere
+
+
+@dataclass(frozen=True)
+class _Ranked:
+    """What :func:`_ranked` finds.
+
+    Attributes:
+        candidates: :func:`placement_candidates`.
+        thick_box_sphere: :func:`thick_box_sphere`.
+        oversize: the candidates :func:`oversize_sphere` made (fitted over the power
+            sphere's largest, planned at it).
+    """
+
+    candidates: list[TemplateCandidate]
+    thick_box_sphere: TemplateCandidate | None
+    oversize: tuple[TemplateCandidate, ...]
+
+
+def _ranked(fit: TemplateFit, object_pose: Pose, rules: PlacementRules, kind: str | None) -> _Ranked:
+    """:func:`placement_candidates`, :func:`thick_box_sphere` and the oversize spheres together."""
+    out, late, oversize = [], [], []
     largest = Sphere.limits["diameter"][1]
     for fitted in fit.candidates:
         c = fitted
@@ -526,6 +580,9 @@ def placement_candidates(
         if c.graspable and (kind is None or c.kind == kind):
             stretched = not fitted.graspable and fitted.sizes.get("diameter", 0.0) > largest
             (late if stretched and not rules.oversize_sphere_ranked else out).append(c)
+            if stretched:
+                oversize.append(c)
+    promoted = None
     wraps = [k for k, c in enumerate(out) if c.kind == "cylinder"]
     if wraps:  # the fit's cylinder ahead of a long flat box or a box standing on edge
         wrap = out[wraps[0]]
@@ -537,9 +594,27 @@ def placement_candidates(
         thick = [k for k, c in enumerate(out) if c.kind == "box" and not _standing(c, object_pose, rules)
                  and c.sizes["thickness"] >= rules.thick_box_sphere]  # fmt: skip
         if spheres and thick and spheres[0] > thick[0]:
-            out[spheres[0]] = _at_least(out[spheres[0]], rules.thick_box_sphere_least)
+            out[spheres[0]] = promoted = _at_least(out[spheres[0]], rules.thick_box_sphere_least)
         _move_ahead(out, spheres, thick)
-    return out + late
+    return _Ranked(out + late, promoted, tuple(oversize))
+
+
+def _sphere_centre(candidate: TemplateCandidate, template: Template, ranked: _Ranked,
+                   rules: PlacementRules) -> dict[str, float]:  # fmt: skip
+    """The placement's own pre-grasp for ``candidate`` (``template`` in the world): a sphere's
+    centre along the open fingers: ``rules.oversize_centre_height`` for a sphere
+    :func:`oversize_sphere` made; ``rules.ball_centre_height`` for a fitted sphere under
+    ``rules.ball_centre_below`` (``rules.thick_box_centre_height`` instead for the thick-box
+    rule's sphere, when set); none otherwise (0: off, the registry's)."""
+    if any(candidate is c for c in ranked.oversize):
+        return {"centre_height": rules.oversize_centre_height} if rules.oversize_centre_height > 0 else {}
+    centre = rules.ball_centre_height
+    if candidate is ranked.thick_box_sphere and rules.thick_box_centre_height > 0:
+        centre = rules.thick_box_centre_height
+    if (isinstance(template, Sphere) and not candidate.derived_from and centre > 0
+            and template.diameter < rules.ball_centre_below):  # fmt: skip
+        return {"centre_height": centre}
+    return {}
 
 
 def _at_least(sphere: TemplateCandidate, diameter: float) -> TemplateCandidate:
@@ -1062,14 +1137,12 @@ def place(
     first_clear: Placement | None = None
     tried = 0
     rests: dict[TableEdge, bool] = {}
-    for candidate in placement_candidates(fit, real.pose, rules, kind):
+    ranked = _ranked(fit, real.pose, rules, kind)
+    for candidate in ranked.candidates:
         template = candidate.template()
         template = template.with_pose(real.pose.compose(template.pose))
         prefix, headings = (TOP_SPHERE, rules.top_sphere_headings) if candidate.derived_from else ("", None)
-        own = {}
-        if (isinstance(template, Sphere) and not candidate.derived_from and rules.ball_centre_height > 0
-                and template.diameter < rules.ball_centre_below):  # fmt: skip
-            own = {"centre_height": rules.ball_centre_height}
+        own = _sphere_centre(candidate, template, ranked, rules)
         for label, turned, support in approaches(template, points, rules, surface, com, headings):
             label = prefix + label
             if support is not None and template.kind in rules.rest_kinds:
