@@ -6,7 +6,8 @@ For every shipped object (``--subset``: the tuning subset only), as shipped and 
 nominal pose, it places the fit's grasp (vmgrasp.sweeps.placement.place) under today's
 rules and under today's rules with the given ``PlacementRules`` fields set to the given
 values (JSON: ``false``, ``0.0``), and prints each object whose placement differs: its
-template (kind, sizes and pose) or its approach. An object batch (``vmgrasp objects run``,
+template (kind, sizes and pose), its approach or the placement's own pre-grasp fields (a
+ball's centre along the fingers, the open thumb turned out; since stop 44). An object batch (``vmgrasp objects run``,
 ``vmgrasp compare objects``) places and plans each object once at its nominal pose and
 jitters the object after that, so the objects printed are the only ones whose trials the
 change can move: their rows removed from a batch's results.csv, the batch resumed, gives
@@ -55,13 +56,15 @@ def reach(objects: list[str], changes: dict) -> list[tuple[str, Placement | None
 
 
 def _line(p: Placement | None) -> str:
-    """A placement in one line: its template's kind, sizes and position [cm], its approach."""
+    """A placement in one line: its template's kind, sizes and position [cm], its approach and
+    its own pre-grasp fields, if any."""
     if p is None:
         return "none"
     t = p.template
     sizes = ", ".join(f"{k} {v * 100:.2f} cm" for k, v in t.sizes.items())
     x, y, z = (100 * c for c in t.pose.position)
-    return f"{t.kind} ({sizes}) at ({x:.2f}, {y:.2f}, {z:.2f}) cm, {p.approach}"
+    own = f", pre-grasp {dict(p.pregrasp)}" if p.pregrasp else ""
+    return f"{t.kind} ({sizes}) at ({x:.2f}, {y:.2f}, {z:.2f}) cm, {p.approach}{own}"
 
 
 def main() -> None:

@@ -6,7 +6,10 @@ The power sphere plans balls up to 12 cm (``Sphere.limits``); the fit of a large
 12.6 cm. The candidate rule ``PlacementRules.oversize_sphere`` plans a fitted sphere, or
 the sphere on a wide upright can's top (``top_sphere``), up to that much over 12 cm at
 12 cm: the fingers then close a few millimetres deeper into the object than the squeeze
-asks, as they do into a ball fitted a few millimetres small.
+asks, as they do into a ball fitted a few millimetres small. Stop 44's candidates keep that
+rule (15 mm) and plan such a sphere with its centre further out along the open fingers than
+the registry's 8 cm (``PlacementRules.oversize_centre_height``), so that the open thumb
+clears a ball wider than the 12 cm the pre-grasp opens for; stop 43's pin it at 8 cm.
 
 The shapes are generated here (SHAPES: balls, flattened and tall spheroids and upright
 round jars 12.2-13.5 cm across, with masses of 0.1-0.35 kg, as hollow balls and light
@@ -17,7 +20,7 @@ score is its successful trials, and a shape is held when 3 or more of its 5 succ
 
     python benchmarks/tune_oversize_sphere.py [--workers 2]
 
-writes benchmarks/results/tuning/oversize_sphere/scores.md (about 75 s on two cores).
+writes benchmarks/results/tuning/oversize_sphere/scores.md (about 130 s on two cores).
 """
 
 from __future__ import annotations

@@ -46,7 +46,7 @@ from vmgrasp.sweeps.table import truncate_torn_tail
 SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
 ADOPTED = "an oversize sphere's centre 8.75 cm along the fingers (adopted)"
-"""Today's defaults (stop 43), the candidate whose settings are ``PipelineSettings()``."""
+"""Today's defaults (stop 44), the candidate whose settings are ``PipelineSettings()``."""
 COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
 

@@ -847,3 +847,16 @@ def test_placement_reach_finds_the_mustard_bottle_moved_to_its_next_heading_and_
     turn = np.degrees(np.arccos(np.clip(np.asarray(today.template.pose.rotation)[:, 0]
                                         @ np.asarray(centred.template.pose.rotation)[:, 0], -1, 1)))  # fmt: skip
     assert abs(axis[2]) == pytest.approx(1.0, abs=1e-3) and turn == pytest.approx(45.0, abs=1.0)
+
+
+def test_placement_reach_finds_a_change_of_the_placement_s_own_pre_grasp():
+    """Stop 44's oversize centre, compared with it off: the pitcher's 12 cm top sphere keeps its
+    template and approach, and only its own pre-grasp (the centre along the fingers) differs,
+    which placement_reach now counts and prints."""
+    reach = _load_script("placement_reach")
+    found = reach.reach(["ycb_pitcher_base"], {"oversize_centre_height": 0.0})
+    assert [name for name, _, _ in found] == ["ycb_pitcher_base"]
+    _, today, before = found[0]
+    assert (today.template, today.approach, today.support) == (before.template, before.approach, before.support)
+    assert today.pregrasp["centre_height"] == 0.0875 and "centre_height" not in before.pregrasp
+    assert "'centre_height': 0.0875" in reach._line(today) and "centre_height" not in reach._line(before)
