@@ -705,11 +705,9 @@ def set_objects(which: str, folder: Path) -> list[EverydayObject | str]:
 
         return [shape(folder, name, *spec) for name, spec in OVERSIZE.items()]
     if which == "thick":  # (imported here: tune_thick_box imports this module)
-        from tune_thick_box import CATEGORIES, thick_shape
-        from tune_thick_box import SHAPES as THICK
+        from tune_thick_box import thick_objects
 
-        return [thick_shape(folder, f"thick {cat} {shape} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", shape, a, b,
-                            c, cat) for cat in CATEGORIES for shape, a, b, c in THICK]  # fmt: skip
+        return thick_objects(folder, guards=False)[1]
     return objects()
 
 

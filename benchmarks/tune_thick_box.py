@@ -113,6 +113,21 @@ def thick_shape(folder: Path, name: str, shape: str, length: float, width: float
     return export_pieces(folder, slug(name), [mesh], category)
 
 
+def thick_objects(folder: Path, *, guards: bool = True) -> tuple[list[str], list[EverydayObject]]:
+    """SHAPES, each as a packaged box and as a tool (CATEGORIES), as OBJs in ``folder``, then
+    (``guards``) GUARDS: the scores' column names and the objects. Shared with
+    benchmarks/tune_thick_centre.py and the pipeline search's ``--set thick`` (no guards)."""
+    cases = [(f"{cat} {shape} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", (shape, a, b, c), cat)
+             for cat in CATEGORIES for shape, a, b, c in SHAPES]  # fmt: skip
+    names = [name for name, _, _ in cases]
+    objects = [thick_shape(folder, f"thick {name}", *sizes, category=cat) for name, sizes, cat in cases]
+    if guards:
+        extra = [o for o in shape_objects(folder) if o.name in GUARDS]
+        names += [o.name for o in extra]
+        objects += extra
+    return names, objects
+
+
 @functools.cache
 def _fitted(obj: EverydayObject) -> tuple[TemplateFit, Pose]:
     """``obj``'s fit and its pose on the table, once per shape (every candidate orders them)."""
@@ -131,13 +146,8 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
     start = time.perf_counter()
-    cases = [(f"{cat} {shape} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", (shape, a, b, c), cat)
-             for cat in CATEGORIES for shape, a, b, c in SHAPES]  # fmt: skip
-    names = [name for name, _, _ in cases]
     with tempfile.TemporaryDirectory(prefix="vmgrasp-thick-") as tmp:
-        objects = [thick_shape(Path(tmp), f"thick {name}", *sizes, category=cat) for name, sizes, cat in cases]
-        objects += [o for o in shape_objects(Path(tmp)) if o.name in GUARDS]
-        names += [o.name for o in objects[len(cases) :]]
+        names, objects = thick_objects(Path(tmp))
         table: dict[str, list[int]] = {}
         done: dict[tuple[int, tuple], int] = {}  # (shape, candidate order) -> successful trials
         reran = {}

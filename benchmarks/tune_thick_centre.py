@@ -36,8 +36,7 @@ from pathlib import Path
 import mujoco
 from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
 from tune_large_sphere import score, write_held_table
-from tune_pipeline import shape_objects
-from tune_thick_box import CATEGORIES, GUARDS, SHAPES, thick_shape
+from tune_thick_box import thick_objects
 
 import vmgrasp
 from vmgrasp.poses import Pose
@@ -62,13 +61,8 @@ def main() -> None:
     args = ap.parse_args()
     start = time.perf_counter()
     base = PlacementRules(**STOP40_PINNED, **STOP43_PINNED)
-    cases = [(f"{cat} {shape} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", (shape, a, b, c), cat)
-             for cat in CATEGORIES for shape, a, b, c in SHAPES]  # fmt: skip
-    names = [name for name, _, _ in cases]
     with tempfile.TemporaryDirectory(prefix="vmgrasp-thick-centre-") as tmp:
-        objects = [thick_shape(Path(tmp), f"thick {name}", *sizes, category=cat) for name, sizes, cat in cases]
-        objects += [o for o in shape_objects(Path(tmp)) if o.name in GUARDS]
-        names += [o.name for o in objects[len(cases) :]]
+        names, objects = thick_objects(Path(tmp))
         reached = [thick_box_sphere(vmgrasp.fit_template(o.mesh()), o.real_object(Pose()).pose, base) is not None
                    for o in objects]  # fmt: skip
         table: dict[str, list[int]] = {}
