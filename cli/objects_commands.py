@@ -10,7 +10,9 @@ import typer
 
 from vmgrasp.cli.options import (
     BackendOpt,
+    CategoryOpt,
     JsonOpt,
+    MassOpt,
     PlannerOpt,
     ProtocolOpt,
     RayAddressOpt,
@@ -74,6 +76,8 @@ def objects_grasp(
     protocol: ProtocolOpt = "lift",
     rrd: Annotated[Path | None, typer.Option("--rrd", help="Write a Rerun recording of the execution.")] = None,
     planner: PlannerOpt = "vmc",
+    mass: MassOpt = None,
+    category: CategoryOpt = None,
     json_: JsonOpt = False,
 ) -> None:
     """Fit a template to an object, plan for it, execute the plan on the object's mesh and judge it.
@@ -87,7 +91,8 @@ def objects_grasp(
     check_protocol(protocol)
     check_planner(planner)
     check_parent(rrd)
-    result, trace = grasp_object_traced(objects.load(name), kind=template, protocol=protocol, trace=rrd is not None,
+    obj = objects.with_properties(objects.load(name), mass=mass, category=category)
+    result, trace = grasp_object_traced(obj, kind=template, protocol=protocol, trace=rrd is not None,
                                         settings=PlanSettings(planner=planner))  # fmt: skip
     if rrd is not None and trace is not None:
         from vmgrasp.viz import record_execution

@@ -44,6 +44,14 @@ ViewOpt = Annotated[
     bool, typer.Option("--view", help="Open the Rerun viewer on the recording (written to --rrd, or a temporary file).")
 ]
 ProtocolOpt = Annotated[str, typer.Option("--protocol", help="Evaluation protocol: lift or shake6.")]
+MassOpt = Annotated[
+    float | None,
+    typer.Option("--mass", help="The object's mass [kg] (default: the manifest's, else its category's density)."),
+]
+CategoryOpt = Annotated[
+    str | None,
+    typer.Option("--category", help="The object's category, whose density is used when its mass is unknown."),
+]
 
 
 def fail(message: str) -> None:

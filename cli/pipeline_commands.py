@@ -9,7 +9,16 @@ from typing import Annotated
 import typer
 from typer.core import TyperGroup
 
-from vmgrasp.cli.options import BackendOpt, JsonOpt, PlannerOpt, RayAddressOpt, check_parent, check_planner
+from vmgrasp.cli.options import (
+    BackendOpt,
+    CategoryOpt,
+    JsonOpt,
+    MassOpt,
+    PlannerOpt,
+    RayAddressOpt,
+    check_parent,
+    check_planner,
+)
 
 
 class _TrialByDefault(TyperGroup):
@@ -48,6 +57,8 @@ def pipeline_trial(
         bool, typer.Option("--truth", help="Skip perception: the real mesh's own fit at its real pose.")
     ] = False,
     planner: PlannerOpt = "vmc",
+    mass: MassOpt = None,
+    category: CategoryOpt = None,
     json_: JsonOpt = False,
 ) -> None:
     """One trial: the object at a seeded random pose on a table, seen by one depth camera.
@@ -77,7 +88,8 @@ def pipeline_trial(
         settings = dataclasses.replace(settings, noise=None)
     if truth:
         settings = dataclasses.replace(settings, ground_truth=True)
-    trial, trace = run_trial_traced(objects.load(name), seed=seed, yaw=yaw, kind=template, settings=settings,
+    obj = objects.with_properties(objects.load(name), mass=mass, category=category)
+    trial, trace = run_trial_traced(obj, seed=seed, yaw=yaw, kind=template, settings=settings,
                                    trace_execution=rrd is not None)  # fmt: skip
     if rrd is not None:
         from vmgrasp.viz import record_pipeline

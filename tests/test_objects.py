@@ -258,3 +258,57 @@ def test_bad_meshes_get_one_line_and_exit_2_on_the_command_line(tmp_path, make, 
     assert r.returncode == 2, r.stderr
     assert r.stderr.startswith(message) and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_a_user_s_mass_and_category_set_the_simulated_density(tmp_path):
+    """A 6 x 4 x 10 cm brick (240 cm^3): a given mass over its hull volume; a category's density."""
+    path = tmp_path / "brick.stl"
+    trimesh.creation.box(extents=(0.06, 0.04, 0.1)).export(path)
+    brick = objects.load(path)
+    assert objects.with_properties(brick, mass=0.48).density == pytest.approx(0.48 / 240e-6)
+    assert objects.with_properties(brick, category="tool").density == objects.catalog.DENSITY["tool"]
+    assert objects.with_properties(brick) is brick
+    for bad in (0.0, -0.1, float("nan"), float("inf"), 5.5):
+        with pytest.raises(TemplateError, match=r"mass of brick must be in \(0, 5\] kg"):
+            objects.with_properties(brick, mass=bad)
+    with pytest.raises(UnknownNameError, match="unknown category 'metal'; known: fruit, bottle"):
+        objects.with_properties(brick, category="metal")
+
+
+def test_a_user_s_folder_manifest_gives_categories_and_masses(tmp_path):
+    box = trimesh.creation.box(extents=(0.06, 0.04, 0.1))
+    for name in ("a", "b", "c"):
+        box.export(tmp_path / f"{name}.stl")
+    _write(tmp_path / "manifest.csv", "name,category,mass_kg\na,tool,0.48\nb,box,\n")
+    got = {o.name: (o.category, o.mass, o.density) for o in objects.load_set(tmp_path)}
+    assert got["a"][:2] == ("tool", 0.48) and got["a"][2] == pytest.approx(2000.0)
+    assert got["b"] == ("box", None, 400.0)
+    assert got["c"] == ("", None, objects.catalog.DEFAULT_DENSITY)  # not in the manifest: as before
+    for text, message in (("name,mass_kg\nd,1\n", r"line 2: no object 'd' in the folder \(objects: a, b, c\)"),
+                          ("name,mass_kg\na,heavy\n", "line 2: mass_kg 'heavy' is not a number"),
+                          ("object,mass_kg\na,1\n", "has no 'name' column"),
+                          ("name,mass_kg\na,9\n", r"mass of a must be in \(0, 5\] kg")):  # fmt: skip
+        _write(tmp_path / "manifest.csv", text)
+        with pytest.raises(TemplateError, match=message):
+            objects.load_set(tmp_path)
+
+
+def test_the_mass_a_user_gives_decides_whether_the_grasp_holds(tmp_path):
+    """The same 5 x 5 x 10 cm block, wrapped from the side: held at 0.1 kg, not at 3 kg (the
+    wraps carry 0.8-1.5 kg, benchmarks/results/payload.md); --mass NaN is refused."""
+    import json
+
+    block = trimesh.creation.box(extents=(0.05, 0.05, 0.1))
+    block.apply_translation((0, 0, 0.05))
+    path = tmp_path / "block.stl"
+    block.export(path)
+    held = {}
+    for mass in ("0.1", "3"):
+        r = subprocess.run([sys.executable, "-m", "vmgrasp", "objects", "grasp", str(path), "--mass", mass, "--json"],
+                           capture_output=True, text=True, timeout=300, cwd=tmp_path)  # fmt: skip
+        assert r.returncode == 0, r.stderr
+        held[mass] = json.loads(r.stdout)["success"]
+    assert held == {"0.1": True, "3": False}
+    r = subprocess.run([sys.executable, "-m", "vmgrasp", "objects", "grasp", str(path), "--mass", "nan"],
+                       capture_output=True, text=True, timeout=120, cwd=tmp_path)  # fmt: skip
+    assert r.returncode == 2 and r.stderr.strip() == "error: mass of block must be in (0, 5] kg, got nan", r.stderr

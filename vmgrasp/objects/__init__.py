@@ -6,7 +6,7 @@ that nothing here loads vmgrasp.planning).
 
 from __future__ import annotations
 
-from vmgrasp.objects.catalog import EverydayObject, describe, load, load_set, names, objects_folder
+from vmgrasp.objects.catalog import EverydayObject, describe, load, load_set, names, objects_folder, with_properties
 from vmgrasp.objects.fit import TemplateCandidate, TemplateFit, fit_template
 
 __all__ = [
@@ -19,4 +19,5 @@ __all__ = [
     "load_set",
     "names",
     "objects_folder",
+    "with_properties",
 ]

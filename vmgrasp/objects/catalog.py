@@ -14,7 +14,7 @@ from __future__ import annotations
 import csv
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 
@@ -42,6 +42,13 @@ bottle or can counts as its average over the collision hull's volume, fruit as s
 lighter than water, a packaged box as 400 (the sweeps' 3D-printed density)."""
 DEFAULT_DENSITY = 700.0
 """[kg/m^3] a user's mesh without a category."""
+MAX_MASS = 5.0
+"""[kg] a user may give an object's mass up to this (no hand-held object is heavier; the
+hand's grips carry 0.3-1.5 kg, benchmarks/results/payload.md)."""
+USER_MANIFEST = "manifest.csv"
+"""In a user's folder of objects (:func:`load_set`), an optional table of what is known
+about them: a ``name`` column (an object's sub-folder or file stem) and optional
+``category`` and ``mass_kg`` columns, as in the shipped manifest; an empty cell is unknown."""
 
 
 @dataclass(frozen=True)
@@ -172,12 +179,37 @@ def load(name_or_path: str | Path) -> EverydayObject:
     raise UnknownNameError("object", text, manifest)
 
 
-def load_set(folder: str | Path) -> list[EverydayObject]:
-    """A user's set of objects: every sub-folder holding mesh files (one object of pieces)
-    and every mesh file directly in ``folder`` (one object each), sorted by name.
+def with_properties(obj: EverydayObject, *, mass: float | None = None, category: str | None = None) -> EverydayObject:
+    """``obj`` with what a user knows about it: its ``mass`` [kg] (simulated at that mass
+    over its pieces' hull volume) and its ``category`` (the density used when the mass is
+    unknown, :data:`DENSITY`); None keeps the object's own.
 
     Raises:
-        TemplateError: a path that is not a folder, or a folder with no object in it.
+        TemplateError: a mass that is not a number in (0, ``MAX_MASS``] kg.
+        UnknownNameError: a category that is not one of :data:`DENSITY`'s.
+    """
+    changes: dict[str, object] = {}
+    if category is not None:
+        if category not in DENSITY:
+            raise UnknownNameError("category", category, DENSITY)
+        changes["category"] = category
+    if mass is not None:
+        if not (isinstance(mass, (int, float)) and math.isfinite(mass) and 0.0 < mass <= MAX_MASS):
+            raise TemplateError(f"mass of {obj.name} must be in (0, {MAX_MASS:g}] kg, got {mass!r}")
+        changes["mass"] = float(mass)
+    return replace(obj, **changes) if changes else obj
+
+
+def load_set(folder: str | Path) -> list[EverydayObject]:
+    """A user's set of objects: every sub-folder holding mesh files (one object of pieces)
+    and every mesh file directly in ``folder`` (one object each), sorted by name; with the
+    categories and masses of the folder's ``manifest.csv`` (:data:`USER_MANIFEST`) when it
+    has one.
+
+    Raises:
+        TemplateError: a path that is not a folder, a folder with no object in it, or a
+            manifest that cannot be read, names no object of the folder, or gives a bad mass.
+        UnknownNameError: a manifest's unknown category.
     """
     root = Path(folder)
     if not root.is_dir():
@@ -190,7 +222,41 @@ def load_set(folder: str | Path) -> list[EverydayObject]:
             found.append(load(entry))
     if not found:
         raise TemplateError(f"folder {folder} holds no objects (sub-folders of mesh pieces, or mesh files)")
-    return found
+    known = _user_manifest(root / USER_MANIFEST, [o.name for o in found])
+    return [with_properties(o, **known.get(o.name, {})) for o in found]
+
+
+def _user_manifest(path: Path, objects: list[str]) -> dict[str, dict[str, object]]:
+    """A user's manifest (:data:`USER_MANIFEST`): object name -> ``with_properties``
+    arguments (empty when there is no manifest)."""
+    if not path.is_file():
+        return {}
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            reader = csv.DictReader(fh)
+            rows = list(reader)
+            columns = reader.fieldnames or []
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise TemplateError(f"cannot read {path}: {exc}") from None
+    if "name" not in columns:
+        raise TemplateError(f"{path} has no 'name' column (columns: name, category, mass_kg)")
+    out: dict[str, dict[str, object]] = {}
+    for line, row in enumerate(rows, start=2):
+        name = (row.get("name") or "").strip()
+        if name not in objects:
+            raise TemplateError(f"{path} line {line}: no object {name!r} in the folder (objects: {', '.join(objects)})")
+        known: dict[str, object] = {}
+        category = (row.get("category") or "").strip()
+        if category:
+            known["category"] = category
+        mass = (row.get("mass_kg") or "").strip()
+        if mass:
+            try:
+                known["mass"] = float(mass)
+            except ValueError:
+                raise TemplateError(f"{path} line {line}: mass_kg {mass!r} is not a number") from None
+        out[name] = known
+    return out
 
 
 def _pieces(folder: Path) -> tuple[Path, ...]:
