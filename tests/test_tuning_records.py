@@ -860,3 +860,33 @@ def test_placement_reach_finds_a_change_of_the_placement_s_own_pre_grasp():
     assert (today.template, today.approach, today.support) == (before.template, before.approach, before.support)
     assert today.pregrasp["centre_height"] == 0.0875 and "centre_height" not in before.pregrasp
     assert "'centre_height': 0.0875" in reach._line(today) and "centre_height" not in reach._line(before)
+
+
+def test_the_unseen_shapes_are_drawn_as_a_user_s_folder_and_their_record_matches_its_runs(tmp_path):
+    """benchmarks/unseen_shapes.py: one shape of each family, drawn from the seed, loads as a
+    user's folder with the manifest's categories and fits as its kind should; the committed
+    shapes.md totals are its results.csv's (lift and shake6)."""
+    from vmgrasp.objects import fit_template, load_set
+
+    unseen = _load_script("unseen_shapes")
+    drawn = unseen.draw(tmp_path, 2027, 1)
+    assert [d["family"] for d in drawn] == list(unseen.FAMILIES)
+    loaded = {o.name: o for o in load_set(tmp_path)}
+    expected = {"can": "cylinder", "bottle": "cylinder", "fruit": "sphere", "handle": "cylinder",
+                "hammer": "cylinder", "flat_box": "box"}  # fmt: skip
+    for d in drawn:
+        obj = loaded[d["name"]]
+        assert obj.category == unseen.FAMILIES[d["family"]][1] and obj.mass is None
+        if d["family"] in expected:
+            assert fit_template(obj.mesh()).best.kind == expected[d["family"]], d
+        if d["family"] == "can":  # the drawn diameter, turned and put on the table
+            assert fit_template(obj.mesh()).best.sizes["diameter"] == pytest.approx(d["sizes"]["diameter"], abs=1e-3)
+    for folder, held, trials in (("unseen_shapes", 78, 384), ("unseen_shapes_shake6", 64, 307)):
+        rows = list(csv.DictReader((RESULTS / folder / "results.csv").open(newline="")))
+        by = {}
+        for r in rows:
+            by.setdefault(r["object"], []).append(int(r["success"]))
+        assert len(by) == 100 and all(len(v) == 5 for v in by.values())
+        assert (sum(2 * sum(v) > len(v) for v in by.values()), sum(map(sum, by.values()))) == (held, trials)
+        record = (RESULTS / folder / "shapes.md").read_text()
+        assert f"| **all** | | **{held} of 100** | **{trials} of 500** |" in record
