@@ -35,3 +35,10 @@ STOP44_PINNED = {"oversize_centre_height": 0.0}
 the pre-grasp of a sphere planned by ``oversize_sphere``, which every generated-shape search run
 before stop 43 pins off (``STOP43_PINNED``); stop 43's candidates of the oversize search pin
 it."""
+
+STOP45_PINNED = {"top_sphere_from": 0.0, "top_sphere_tilts": ()}
+"""Before stop 45's upright cylinder near the wrap's largest taken by its top, straight down
+first (``PlacementRules.top_sphere_from`` 7.6 cm and ``top_sphere_tilts``,
+benchmarks/tune_top_sphere_from.py). It adds a sphere ahead of every upright cylinder fitted
+7.6 cm or wider and reorders the tilts of every top's sphere, so every generated-shape
+search run before it pins it off."""

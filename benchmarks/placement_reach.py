@@ -77,7 +77,8 @@ def main() -> None:
         field, _, value = item.partition("=")
         if not hasattr(PlacementRules(), field):
             raise SystemExit(f"error: PlacementRules has no field {field!r}")
-        changes[field] = json.loads(value)
+        parsed = json.loads(value)
+        changes[field] = tuple(parsed) if isinstance(parsed, list) else parsed  # a tuple field
     objects = list(tuning_subset()) if args.subset else list(names())
     start = time.perf_counter()
     found = reach(objects, changes)

@@ -35,7 +35,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import ball, score
 from tune_pipeline import export_pieces
 
@@ -138,7 +142,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED, **STOP43_PINNED), ball_centre_height=h,
+    pins = {**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED}
+    rules = {name: dataclasses.replace(PlacementRules(**pins), ball_centre_height=h,
                                        ball_centre_below=below)
              for name, (h, below) in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()

@@ -37,7 +37,12 @@ from pathlib import Path
 
 import mujoco
 import trimesh
-from pinned import STOP38_PINNED, STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP38_PINNED,
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_ball_pregrasp import ROUND, round_object
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, shape_objects, slug
@@ -70,7 +75,7 @@ CANDIDATES = {
 }
 """Candidate ``PlacementRules.preferred_clearance`` [m]."""
 PINNED = {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
-          "jitter_thumb": 0.0, **STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED}  # fmt: skip
+          "jitter_thumb": 0.0, **STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED}  # fmt: skip
 """Rules pinned to what they were when the search was run (stop 34, before a box standing
 on edge and a long flat box were wrapped first: benchmarks/tune_standing_box.py,
 tune_long_box.py; before stop 37's open thumb turned out: tune_thumb_open.py; before stop

@@ -31,7 +31,7 @@ import dataclasses
 from pathlib import Path
 
 # benchmarks/ is on the path when this file is run as a script; clearance_shapes: this search's shapes, for its test
-from pinned import STOP38_PINNED, STOP40_PINNED, STOP43_PINNED
+from pinned import STOP38_PINNED, STOP40_PINNED, STOP43_PINNED, STOP45_PINNED
 from tune_clearance import clearance_shapes, run_shape_search  # noqa: F401
 
 from vmgrasp.sweeps.placement import PlacementRules
@@ -42,7 +42,8 @@ CANDIDATES = {
     "1 cm, 15 deg (the trials' jitter)": (0.01, 15.0),
 }
 """Candidate (``jitter_shift`` [m], ``jitter_yaw`` [deg])."""
-PINNED = {"jitter_search": True, "jitter_thumb": 0.0, **STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED}
+PINNED = {"jitter_search": True, "jitter_thumb": 0.0, **STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED,
+          **STOP45_PINNED}
 """The rule as this search compared it (stop 36): searching past an approach whose open hand
 does not clear every corner, the open thumb as the registry's (stop 37 chose the other way:
 the approach kept and its thumb turned out, benchmarks/tune_thumb_open.py), no thick flat

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import mujoco
 import trimesh
+from pinned import STOP45_PINNED  # benchmarks/ is on the path
 
 import vmgrasp
 from vmgrasp.atomic import write_text_atomic
@@ -142,7 +143,8 @@ def run_balls(
 def main() -> None:
     run_balls(
         BALLS,
-        {name: dataclasses.replace(PlacementRules(), large_sphere=t) for name, t in CANDIDATES.items()},
+        {name: dataclasses.replace(PlacementRules(), large_sphere=t, **STOP45_PINNED)
+         for name, t in CANDIDATES.items()},
         title="From which diameter a sphere is approached tilted first: synthetic balls",
         script="tune_large_sphere.py",
         column="`large_sphere`",

@@ -36,7 +36,11 @@ from pathlib import Path
 
 import mujoco
 import trimesh
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, shape_objects, slug
 
@@ -103,7 +107,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED, **STOP43_PINNED), long_box_ratio=r)
+    pins = {**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED}
+    rules = {name: dataclasses.replace(PlacementRules(**pins), long_box_ratio=r)
              for name, r in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     cases = [(f"{cat} {a * 100:g} x {b * 100:g} x {c * 100:g} cm", (a, b, c), cat) for cat in CATEGORIES

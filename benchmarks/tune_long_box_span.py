@@ -33,7 +33,12 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP38_PINNED, STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP38_PINNED,
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import score, write_held_table
 from tune_long_box import BARS, CATEGORIES, GUARDS, flat_bar
 from tune_pipeline import export_pieces, shape_objects, slug
@@ -98,7 +103,8 @@ def main() -> None:
     args = ap.parse_args()
     # as this search ran (stop 35), before stop 38's thick flat box rule, stop 40's wrap moved for a
     # flattened section and stop 43's oversize sphere
-    rules = {name: dataclasses.replace(PlacementRules(**STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED),
+    pins = {**STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED}
+    rules = {name: dataclasses.replace(PlacementRules(**pins),
                                        long_box_ratio=r, long_box_span=f)
              for name, (r, f) in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()

@@ -40,7 +40,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import score
 
 import vmgrasp
@@ -93,7 +97,7 @@ def main() -> None:
     shapes = [(d, n) for d in DIAMETERS for n in LENGTHS]
     with tempfile.TemporaryDirectory(prefix="vmgrasp-cylinders-") as tmp:
         objects = [load(lying_cylinder(Path(tmp), d, n)) for d, n in shapes]
-        rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED, **STOP43_PINNED), **change)
+        rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED), **change)
                  for name, change in CANDIDATES.items()}  # fmt: skip
         table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start

@@ -50,13 +50,15 @@ def _rules(changes: dict) -> PlacementRules:
 UNKEYED = (", long_box_span=0.0", ", jitter_shift=0.0, jitter_yaw=0.0", ", jitter_search=True, jitter_thumb=0.0",
            ", thick_box_sphere=0.0, thick_box_sphere_below=0.08", ", thick_box_sphere_least=0.0",
            ", section_width_share=0.0", ", section_far_share=0.0", ", oversize_sphere_ranked=True",
-           ", oversize_sphere=0.0", ", thick_box_centre_height=0.0", ", oversize_centre_height=0.0")  # fmt: skip
+           ", oversize_sphere=0.0", ", thick_box_centre_height=0.0", ", oversize_centre_height=0.0",
+           ", top_sphere_from=0.0, top_sphere_tilts=()")  # fmt: skip
 """Placement-rule fields at the value that keeps the behaviour from before they existed
 (stop 35's span, stop 36's jitter clearance, stop 37's search switch and wider thumb, stop
 38's thick flat box taken from above, off, stop 39's floor on its sphere and the wrap's
 share of a section's width, off, stop 43's oversize sphere, off, and in the fit's
-ranking, and stop 44's centre heights of the thick-box rule's sphere and of the oversize
-sphere, off), left out of the key: the runs made before them still resume."""
+ranking, stop 44's centre heights of the thick-box rule's sphere and of the oversize
+sphere, off, and stop 45's sphere on the top of an upright cylinder from 7.6 cm and its
+tilts, off), left out of the key: the runs made before them still resume."""
 
 
 def config_key(rules: PlacementRules, settings: PlanSettings, protocol: str, seed: int, jitters: int) -> str:
@@ -71,11 +73,13 @@ def config_key(rules: PlacementRules, settings: PlanSettings, protocol: str, see
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("search", type=Path)
+    parser.add_argument("search", type=Path, help="a search's .toml (e.g. benchmarks/tuning/objects/placement.toml)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path, default=RESULTS)
     parser.add_argument("--only", nargs="*", help="candidates to run (default: all)")
     args = parser.parse_args()
+    if not args.search.is_file():
+        parser.error(f"no search file {args.search} (give a .toml, e.g. benchmarks/tuning/objects/placement.toml)")
     spec = tomllib.loads(args.search.read_text())
     subset = tuning_subset()
     jitter = Jitter(count=int(spec.get("jitters", 4)))

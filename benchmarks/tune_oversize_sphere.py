@@ -34,7 +34,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP44_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import STOP44_PINNED, STOP45_PINNED  # benchmarks/ is on the path
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import slug
 
@@ -98,7 +98,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = {name: dataclasses.replace(PlacementRules(), **change) for name, change in CANDIDATES.items()}
+    rules = {name: dataclasses.replace(PlacementRules(), **STOP45_PINNED, **change)
+             for name, change in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="vmgrasp-oversize-") as tmp:
         objects = [shape(Path(tmp), name, *spec) for name, spec in SHAPES.items()]

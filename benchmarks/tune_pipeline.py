@@ -45,8 +45,8 @@ from vmgrasp.sweeps.table import truncate_torn_tail
 
 SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
-ADOPTED = "an oversize sphere's centre 8.75 cm along the fingers (adopted)"
-"""Today's defaults (stop 44), the candidate whose settings are ``PipelineSettings()``."""
+ADOPTED = "a can near the wrap's largest taken by its top first, straight down (adopted)"
+"""Today's defaults (stop 45), the candidate whose settings are ``PipelineSettings()``."""
 COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
 
@@ -128,6 +128,10 @@ STOP44_REPR = (", thick_box_centre_height=0.0", ", oversize_centre_height=0.0")
 """The placement rule's stop-44 fields (the thick-box rule's sphere placed along the fingers on its
 own, searched and not adopted; the oversize sphere's centre along the fingers) where they keep
 the earlier behaviour (left out of the key as ``STOP32_REPR`` is)."""
+STOP45_REPR = ", top_sphere_from=0.0, top_sphere_tilts=()"
+"""The placement rule's stop-45 fields (an upright cylinder from 7.6 cm taken by the sphere on its
+top first, straight down first) where they keep the earlier behaviour (left out of the key as
+``STOP32_REPR`` is)."""
 
 
 STOP36_RULES = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
@@ -173,9 +177,20 @@ fingers), off (the registry's 8 cm): the candidates compared before it keep thei
 repr is then ``STOP44_REPR``'s, left out of the key)."""
 
 
+STOP44_RULES = {"top_sphere_from": 0.0, "top_sphere_tilts": ()}
+"""The placement rule's stop-45 choice (an upright cylinder from 7.6 cm taken by the sphere on its
+top first, straight down first), off: the candidates compared before it keep their meaning
+(their repr is then ``STOP45_REPR``'s, left out of the key)."""
+
+
+def _before_stop45(s: PipelineSettings) -> PipelineSettings:
+    """``s`` with the placement rule's stop-45 top sphere only for a cylinder too wide to wrap."""
+    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP44_RULES))
+
+
 def _before_stop44(s: PipelineSettings) -> PipelineSettings:
     """``s`` with the placement rule's stop-44 oversize sphere's centre at the registry's."""
-    return dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP43_RULES))
+    return _before_stop45(dataclasses.replace(s, rules=dataclasses.replace(s.rules, **STOP43_RULES)))
 
 
 def _before_stop43(s: PipelineSettings) -> PipelineSettings:
@@ -470,8 +485,12 @@ CANDIDATES = {
     "an oversize sphere's centre 8.5 cm along the fingers": _oversize_centre(0.085),
     # (8.75 cm adopted: the most trials on the oversize set, 29 of 50 against 28, 28 and 25, and with the mesh's
     # fit, benchmarks/tune_oversize_sphere.py, 30 of 50 against 21, 27 and 22; stop 43's 8 cm 29 and 13)
-    ADOPTED: PipelineSettings(),
+    "an oversize sphere's centre 8.75 cm along the fingers (adopted at stop 44)": _before_stop45(PipelineSettings()),
     "an oversize sphere's centre 9 cm along the fingers": _oversize_centre(0.09),
+    # stop 45: an upright cylinder the wrap can take but at least 7.6 cm wide tried first as the sphere on its
+    # top, straight down first (PlacementRules.top_sphere_from, top_sphere_tilts; chosen on generated cans
+    # and mugs by benchmarks/tune_top_sphere_from.py, run here on the six sets as a guard)
+    ADOPTED: PipelineSettings(),
 }
 
 
@@ -720,12 +739,12 @@ def _one(args: tuple[str, EverydayObject | str, int]) -> tuple[str, str, int, bo
 
 def _config(cand: str) -> str:
     """A digest of the candidate's settings (their repr, ``STOP35_REPR``'s override as none,
-    less ``STOP44_REPR``, ``STOP43_REPR``, ``STOP42_REPR``, ``STOP41_REPR``, ``STOP40_REPR``,
+    less ``STOP45_REPR``, ``STOP44_REPR``, ``STOP43_REPR``, ``STOP42_REPR``, ``STOP41_REPR``, ``STOP40_REPR``,
     ``STOP39_REPR``, ``STOP38_REPR``, ``STOP37_REPR``, ``STOP36_REPR``, ``STOP34_REPR``,
     ``STOP33_REPR`` and ``STOP32_REPR``) that keys its cached trials."""
     text = repr(CANDIDATES[cand])
     text = text.replace(*STOP35_REPR)
-    stops = (*STOP44_REPR, *STOP43_REPR, STOP42_REPR, STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR,
+    stops = (STOP45_REPR, *STOP44_REPR, *STOP43_REPR, STOP42_REPR, STOP41_REPR, STOP40_REPR, *STOP39_REPR, STOP38_REPR,
              STOP37_REPR, STOP36_REPR, *STOP34_REPR, STOP33_REPR, STOP32_REPR)  # fmt: skip
     for part in stops:
         text = text.replace(part, "")

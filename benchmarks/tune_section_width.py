@@ -53,7 +53,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, slug
 
@@ -160,7 +164,7 @@ def main() -> None:
             objects = [at_density(obj, args.density) for obj in objects]
         for obj in objects:
             assert np.isclose(obj.mesh().bounds[0][2], 0.0, atol=1e-9), obj.name
-        pins = {**STOP40_PINNED, **STOP43_PINNED}
+        pins = {**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED}
         rules = {name: PlacementRules(**{**pins, **fields}) for name, fields in CANDIDATES.items()}
         table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start

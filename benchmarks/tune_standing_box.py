@@ -30,7 +30,11 @@ import time
 from pathlib import Path
 
 import mujoco
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_clearance import upright_box
 from tune_large_sphere import score, write_held_table
 
@@ -68,7 +72,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED, **STOP43_PINNED), **change)
+    rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED), **change)
              for name, change in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()
     names = [f"{w * 100:g} x {d * 100:g} x {h * 100:g} cm" for w, d, h in STANDING]

@@ -42,7 +42,11 @@ from pathlib import Path
 
 import mujoco
 import trimesh
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import export_pieces, shape_objects, slug
 
@@ -153,7 +157,8 @@ def main() -> None:
         reran = {}
         for name, (thick, below, least) in CANDIDATES.items():
             rules = PlacementRules(thick_box_sphere=thick, thick_box_sphere_below=below,
-                                   thick_box_sphere_least=least, **STOP40_PINNED, **STOP43_PINNED)  # fmt: skip
+                                   thick_box_sphere_least=least, **STOP40_PINNED, **STOP43_PINNED,
+                                   **STOP45_PINNED)  # fmt: skip
             keys = [(k, order(o, rules)) for k, o in enumerate(objects)]
             todo = [key for key in keys if key not in done]
             reran[name] = len(todo)

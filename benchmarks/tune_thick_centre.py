@@ -34,7 +34,11 @@ import time
 from pathlib import Path
 
 import mujoco
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import score, write_held_table
 from tune_thick_box import thick_objects
 
@@ -60,7 +64,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
     start = time.perf_counter()
-    base = PlacementRules(**STOP40_PINNED, **STOP43_PINNED)
+    base = PlacementRules(**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED)
     with tempfile.TemporaryDirectory(prefix="vmgrasp-thick-centre-") as tmp:
         names, objects = thick_objects(Path(tmp))
         reached = [thick_box_sphere(vmgrasp.fit_template(o.mesh()), o.real_object(Pose()).pose, base) is not None

@@ -37,7 +37,11 @@ from unittest import mock
 import mujoco
 import numpy as np
 import trimesh
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import score, write_held_table
 from tune_long_box import BARS, CATEGORIES, flat_bar
 from tune_pipeline import export_pieces, shape_objects, slug
@@ -154,7 +158,8 @@ def main() -> None:
         table = {}
         for name in CANDIDATES:
             with candidate_fit(name):
-                table.update(score(objects, {name: PlacementRules(**STOP40_PINNED, **STOP43_PINNED)}, args.workers))
+                pinned = PlacementRules(**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED)
+                table.update(score(objects, {name: pinned}, args.workers))
     wall = time.perf_counter() - start
     lines = [
         "# When a thin handle is the held part: generated handles",

@@ -29,7 +29,12 @@ import argparse
 import dataclasses
 from pathlib import Path
 
-from pinned import STOP38_PINNED, STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP38_PINNED,
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_clearance import run_shape_search
 
 from vmgrasp.sweeps.placement import PlacementRules, PlanSettings
@@ -38,7 +43,7 @@ WRAP = {"rh_THJ4": 1.15, "rh_THJ2": -0.5, "rh_THJ1": -0.26}
 """The medium wrap's registry open thumb but its THJ5 [rad]."""
 BEFORE = {"jitter_shift": 0.0, "jitter_yaw": 0.0, "jitter_search": True, "jitter_thumb": 0.0}
 """The placement rule before stop 37 (the open hand checked at the nominal pose alone)."""
-RULES = dataclasses.replace(PlacementRules(), **STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED)
+RULES = dataclasses.replace(PlacementRules(), **STOP38_PINNED, **STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED)
 """Today's placement rule as this search ran (stop 37: before stop 38's thick flat box rule,
 stop 40's wrap moved for a flattened section and stop 43's oversize sphere)."""
 CANDIDATES: dict[str, PlacementRules | tuple[PlacementRules, PlanSettings]] = {

@@ -35,7 +35,11 @@ from pathlib import Path
 
 import mujoco
 import trimesh
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_large_sphere import score
 
 import vmgrasp
@@ -97,7 +101,7 @@ def main() -> None:
     make = {"cylinder": upright_cylinder, "block": square_block}
     with tempfile.TemporaryDirectory(prefix="vmgrasp-cylinders-") as tmp:
         objects = [load(make[kind](Path(tmp), a, h)) for kind, a, h in shapes]
-        rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED, **STOP43_PINNED), **change)
+        rules = {name: dataclasses.replace(PlacementRules(**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED), **change)
                  for name, change in CANDIDATES.items()}  # fmt: skip
         table = score(objects, rules, args.workers)
     wall = time.perf_counter() - start

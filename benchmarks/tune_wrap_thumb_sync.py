@@ -34,7 +34,11 @@ import time
 from pathlib import Path
 
 import mujoco
-from pinned import STOP40_PINNED, STOP43_PINNED  # benchmarks/ is on the path when this file is run as a script
+from pinned import (  # benchmarks/ is on the path
+    STOP40_PINNED,
+    STOP43_PINNED,
+    STOP45_PINNED,
+)
 from tune_clearance import upright_box
 from tune_large_sphere import score, write_held_table
 from tune_pipeline import screwdriver, shape_objects, slug
@@ -82,7 +86,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    rules = PlacementRules(**STOP40_PINNED, **STOP43_PINNED)  # before stop 40's wrap moved for a flattened section
+    rules = PlacementRules(**STOP40_PINNED, **STOP43_PINNED, **STOP45_PINNED)  # the rule before stops 40-45
     cands = {name: (rules, PlanSettings(overrides={"medium_wrap": {"thumb_sync": v}}))
              for name, v in CANDIDATES.items()}  # fmt: skip
     start = time.perf_counter()

@@ -429,6 +429,40 @@ def test_a_can_too_wide_to_wrap_is_taken_from_above_as_a_sphere_on_its_top(tmp_p
     assert placement_candidates(narrow, Pose(), rules)[0] == narrow.best
 
 
+def test_a_can_near_the_wrap_s_largest_is_tried_by_its_top_first_straight_down(tmp_path):
+    """PlacementRules.top_sphere_from (7.6 cm) and top_sphere_tilts: an upright 8 cm can the
+    wrap can take gets the sphere on its top ahead of its wrap, approached from straight
+    above first; a 7 cm can is wrapped as before; with the rule off the 8 cm can is wrapped (its
+    fitted sphere after the wrap, as before),
+    and a 10 cm can's top is approached straight down first too, not tilted 30 deg first as an
+    8 cm ball or larger is."""
+    rules = PlacementRules()
+    assert rules.top_sphere_from == 0.076 and rules.top_sphere_tilts[:3] == (0.0, 15.0, -15.0)
+    fits = {d: vmgrasp.fit_template(vmgrasp.objects.load(_upright_cylinder(tmp_path / f"can{d}.stl", d, 0.12)).mesh())
+            for d in (0.07, 0.08, 0.10)}  # fmt: skip
+    can8 = placement_candidates(fits[0.08], Pose(), rules)
+    assert [(c.kind, c.derived_from) for c in can8[:2]] == [("sphere", "cylinder"), ("cylinder", "")]
+    assert can8[0].sizes["diameter"] == can8[1].sizes["diameter"] == pytest.approx(0.08, abs=0.002)
+    # the centre on the axis, drop x radius below the top (12 cm): 12 - 0.7 x 4 = 9.2 cm
+    np.testing.assert_allclose(can8[0].pose.position, (0.0, 0.0, 0.092), atol=0.002)
+    assert can8[0].reason.startswith("sphere on the top of an upright cylinder at least 7.6 cm wide (diameter 8.0 cm")
+    assert placement_candidates(fits[0.07], Pose(), rules)[0].kind == "cylinder"
+    off = dataclasses.replace(rules, top_sphere_from=0.0, top_sphere_tilts=())
+    # off: the wrap first, then only the fitted sphere (no derived top sphere)
+    assert [(c.kind, c.derived_from) for c in placement_candidates(fits[0.08], Pose(), off)] == [
+        ("cylinder", ""),
+        ("sphere", ""),
+    ]
+    real = {d: vmgrasp.objects.load(tmp_path / f"can{d}.stl").real_object() for d in (0.08, 0.10)}
+    assert place(fits[0.08], real[0.08], rules=rules).approach == "top of a wide cylinder, above, tilt 0 deg"
+    assert place(fits[0.08], real[0.08], rules=off).approach == "side"
+    # the 10 cm can's top clears first at -30 deg either way: with the rule, after 4 tilts
+    # (0, 15, -15, 30) x 8 headings; off, after the 8 headings of 30 deg, a large ball's first
+    on, was = place(fits[0.10], real[0.10], rules=rules), place(fits[0.10], real[0.10], rules=off)
+    assert on.approach == was.approach == "top of a wide cylinder, above, tilt -30 deg"
+    assert (on.tried, was.tried) == (4 * 8 + 1, 8 + 1)
+
+
 def test_a_ball_or_a_can_just_over_the_power_sphere_s_largest_is_planned_at_it(tmp_path):
     """PlacementRules.oversize_sphere (15 mm): a fitted sphere, or an upright can's top sphere,
     12-13.5 cm across is planned at the power sphere's largest, 12 cm, about its own centre;
@@ -669,7 +703,7 @@ def test_the_jitter_thumb_turns_the_open_thumb_out_where_the_moved_object_would_
     at the worst corner of that error the open hand is 12 mm inside the object with the
     registry's thumb and 1 mm clear of it with the wider one (within the rule's 3 mm object
     clearance, so the margin is -2 mm). A jittered trial that starts with the thumb 7.5 mm
-    inside the object without it starts clear and is lifted with it. The chips can,
+    inside the object without it starts clear and is lifted with it. The chips can, wrapped,
     whose open hand clears every corner, keeps the registry's thumb; and with the error
     off the rule does nothing."""
     from dataclasses import replace
@@ -703,7 +737,9 @@ def test_the_jitter_thumb_turns_the_open_thumb_out_where_the_moved_object_would_
     outcomes = evaluate_many([Case(plain.plan(PlanSettings()), moved), Case(wide.plan(PlanSettings()), moved)])
     assert outcomes[0].status == "invalid" and "starts inside: rh_thmiddle" in outcomes[0].reason
     assert outcomes[1].success, outcomes[1].reason
-    assert placed("ycb_chips_can", rule)[1].pregrasp == {}
+    # the chips can wrapped (since stop 45 its top's sphere goes first: top_sphere_from off here)
+    chips = placed("ycb_chips_can", replace(rule, top_sphere_from=0.0))[1]
+    assert chips.approach == "side" and chips.pregrasp == {}
     _, off = placed("cdb_game_controller", PlacementRules(jitter_shift=0.0, jitter_yaw=0.0, jitter_thumb=0.3))
     assert off.pregrasp == {} and off.template == plain.template
 
@@ -806,8 +842,10 @@ def test_a_flattened_upright_section_s_width_adds_its_share_to_the_wrap_s_diamet
     assert approach == "side" and today == pytest.approx(0.05, abs=1e-3)
     assert placed(0.08, 0.05, section_width_share=0.5)[1] == pytest.approx(0.05 + 0.5 * 0.03, abs=1.5e-3)
     assert placed(0.08, 0.05, section_width_share=1.0)[1] == pytest.approx(0.08, abs=1.5e-3)
-    # capped at the wrap's largest diameter; a round section's width is its depth: unchanged
-    assert placed(0.11, 0.06, section_width_share=1.0)[1] == vmgrasp.Cylinder.limits["diameter"][1]
+    # capped at the wrap's largest diameter (wrapped: stop 45's top sphere, first for a fit this
+    # wide, off); a round section's width is its depth: unchanged
+    capped = placed(0.11, 0.06, section_width_share=1.0, top_sphere_from=0.0)
+    assert capped == ("side", vmgrasp.Cylinder.limits["diameter"][1])
     assert placed(0.06, 0.06, section_width_share=0.5)[1] == pytest.approx(placed(0.06, 0.06)[1], abs=1e-4)
 
 

@@ -259,8 +259,9 @@ def test_the_pipeline_search_resumes_only_today_s_trials(tmp_path):
 
 
 def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
-    """stop 39's, stop 40's, stop 43's and stop 44's candidates, run into
-    benchmarks/results/tuning/objects_stop39/, objects_stop40/, objects_stop43/ and objects_stop44/,
+    """stop 39's, stop 40's, stop 43's, stop 44's and stop 45's candidates, run into
+    benchmarks/results/tuning/objects_stop39/, objects_stop40/, objects_stop43/, objects_stop44/
+    and objects_stop45/,
     keep their folders' keys (the candidates run before the stop's
     default changed pin the earlier rule, whose off values are left out of the key)."""
     import tomllib
@@ -283,8 +284,10 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     stop43 = {p.name for p in (tuning / "objects_stop43").iterdir() if p.is_dir()}
     assert {f.rsplit("-", 1)[0] for f in stop43} == {"oversize_centre_before"}
     stop44 = {p.name for p in (tuning / "objects_stop44").iterdir() if p.is_dir()}
-    assert {f.rsplit("-", 1)[0] for f in stop44} == {"chosen"} and spec["candidate"]["chosen"].get("chosen")
-    for folder in stop39 | stop40 | stop43 | stop44:
+    assert {f.rsplit("-", 1)[0] for f in stop44} == {"top_sphere_from_before"}  # stop 44's chosen, renamed at 45
+    stop45 = {p.name for p in (tuning / "objects_stop45").iterdir() if p.is_dir()}
+    assert {f.rsplit("-", 1)[0] for f in stop45} == {"chosen"} and spec["candidate"]["chosen"].get("chosen")
+    for folder in stop39 | stop40 | stop43 | stop44 | stop45:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
         settings = PlanSettings(pregrasp=cand.get("pregrasp", {}), overrides=cand.get("params", {}))
@@ -510,13 +513,14 @@ def test_the_oversize_sphere_s_centre_was_chosen_on_the_same_shapes_through_the_
 
     tp = _load_script("tune_pipeline")
     adopted43 = "a sphere up to 15 mm over the power sphere's largest planned at it (adopted at stop 43)"
-    assert tp.ADOPTED == "an oversize sphere's centre 8.75 cm along the fingers (adopted)"
-    assert tp.CANDIDATES[tp.ADOPTED] == tp.PipelineSettings() == tp._oversize_centre(0.0875)
+    adopted44 = "an oversize sphere's centre 8.75 cm along the fingers (adopted at stop 44)"
+    assert tp.CANDIDATES[adopted44] == tp._before_stop45(tp.PipelineSettings()) == tp._oversize_centre(0.0875)
     files = ("scores.md", "scores_shapes.md", "scores_thick.md", "scores_wide.md", "scores_handles.md")
     scores = _pipeline_scores(tp, *files, "scores_oversize.md")
-    assert all(scores[f][tp.ADOPTED] == scores[f][adopted43] for f in files)
+    assert all(scores[f][adopted44] == scores[f][adopted43] for f in files)
     oversize = scores["scores_oversize.md"]
-    assert oversize[tp.ADOPTED] == max(oversize.values()) >= oversize[adopted43]
+    centres = [c for c in oversize if "centre" in c and "along the fingers" in c]
+    assert max(oversize[c] for c in centres) == oversize[adopted44] >= oversize[adopted43]
 
 
 def test_the_thick_box_rule_s_sphere_s_own_centre_was_searched_and_not_adopted():
@@ -600,10 +604,10 @@ def test_the_clearance_search_pins_the_rules_it_was_run_with_and_its_mugs_have_h
     search = _load_script("tune_clearance")
     assert search.CANDIDATES["first that clears (today)"] == PlacementRules().preferred_clearance == 0.0
     # run before those rules (stop 34's wrapped boxes, stop 37's open thumb, stop 38's thick flat
-    # box, stop 40's wrap moved for a flattened section, stop 43's oversize sphere)
+    # box, stop 40's wrap moved for a flattened section, stop 43's oversize sphere, stop 45's top sphere)
     assert search.PINNED == {"standing_box_wrap": False, "long_box_ratio": 0.0, "jitter_shift": 0.0, "jitter_yaw": 0.0,
                              "jitter_thumb": 0.0, "thick_box_sphere": 0.0, "section_far_share": 0.0,
-                             "oversize_sphere": 0.0}
+                             "oversize_sphere": 0.0, "top_sphere_from": 0.0, "top_sphere_tilts": ()}
     mug = search.mug(tmp_path, "mug", 0.075, 0.09, 0.03)
     mesh = mug.mesh()
     assert len(mug.pieces) == 4 and mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
@@ -714,7 +718,8 @@ def test_the_jitter_clearance_search_keeps_today_s_rule_on_the_clearance_search_
     search = _load_script("tune_jitter_clearance")
     # the search as it ran at stop 36: searching past, the registry's thumb; the stop-37 default does neither
     assert search.PINNED == {"jitter_search": True, "jitter_thumb": 0.0, "thick_box_sphere": 0.0,
-                             "section_far_share": 0.0, "oversize_sphere": 0.0}
+                             "section_far_share": 0.0, "oversize_sphere": 0.0, "top_sphere_from": 0.0,
+                             "top_sphere_tilts": ()}
     today = PlacementRules()
     assert not today.jitter_search and today.jitter_thumb > 0
     assert search.CANDIDATES["off: the nominal pose alone (stop 36)"] == (0, 0)
@@ -739,10 +744,11 @@ def test_the_thumb_open_search_chose_today_s_rule_and_its_before_is_the_rule_bef
 
     search = _load_script("tune_thumb_open")
     today = PlacementRules()
-    # run at stop 37, before stop 38's thick flat box rule, stop 40's wrap move and stop 43's oversize
-    # sphere, which it pins off
+    # run at stop 37, before stop 38's thick flat box rule, stop 40's wrap move, stop 43's oversize
+    # sphere and stop 45's top sphere, which it pins off
     assert search.CANDIDATES["0.3 rad further out where the corners need it (adopted)"] == dataclasses.replace(
-        today, thick_box_sphere=0.0, section_far_share=0.0, oversize_sphere=0.0)
+        today, thick_box_sphere=0.0, section_far_share=0.0, oversize_sphere=0.0, top_sphere_from=0.0,
+        top_sphere_tilts=())
     assert (today.jitter_shift, today.jitter_yaw) == (Jitter().shift, Jitter().yaw)
     assert (today.jitter_search, today.jitter_thumb) == (False, 0.3)
     before = search.CANDIDATES["the registry's (wrap THJ5 -0.7, sphere -0.4; before stop 37)"]
@@ -865,7 +871,7 @@ def test_placement_reach_finds_a_change_of_the_placement_s_own_pre_grasp():
 def test_the_unseen_shapes_are_drawn_as_a_user_s_folder_and_their_record_matches_its_runs(tmp_path):
     """benchmarks/unseen_shapes.py: one shape of each family, drawn from the seed, loads as a
     user's folder with the manifest's categories and fits as its kind should; the committed
-    shapes.md totals are its results.csv's (lift and shake6)."""
+    shapes.md totals are its results.csv's (seeds 2027 and 2028, lift and shake6)."""
     from vmgrasp.objects import fit_template, load_set
 
     unseen = _load_script("unseen_shapes")
@@ -881,7 +887,9 @@ def test_the_unseen_shapes_are_drawn_as_a_user_s_folder_and_their_record_matches
             assert fit_template(obj.mesh()).best.kind == expected[d["family"]], d
         if d["family"] == "can":  # the drawn diameter, turned and put on the table
             assert fit_template(obj.mesh()).best.sizes["diameter"] == pytest.approx(d["sizes"]["diameter"], abs=1e-3)
-    for folder, held, trials in (("unseen_shapes", 78, 384), ("unseen_shapes_shake6", 64, 307)):
+    runs = (("unseen_shapes", 84, 412), ("unseen_shapes_shake6", 68, 327),  # seed 2027, rerun at stop 45
+            ("unseen_shapes_2028", 87, 425), ("unseen_shapes_2028_shake6", 69, 331))  # fmt: skip
+    for folder, held, trials in runs:
         rows = list(csv.DictReader((RESULTS / folder / "results.csv").open(newline="")))
         by = {}
         for r in rows:
@@ -890,3 +898,25 @@ def test_the_unseen_shapes_are_drawn_as_a_user_s_folder_and_their_record_matches
         assert (sum(2 * sum(v) > len(v) for v in by.values()), sum(map(sum, by.values()))) == (held, trials)
         record = (RESULTS / folder / "shapes.md").read_text()
         assert f"| **all** | | **{held} of 100** | **{trials} of 500** |" in record
+
+
+def test_the_top_sphere_from_search_chose_today_s_rule_on_its_generated_cylinders():
+    """PlacementRules.top_sphere_from and top_sphere_tilts (stop 45) are the chosen candidate of
+    benchmarks/tune_top_sphere_from.py, whose committed totals give it the most DEV trials (tied
+    with 7.2 cm, which no DEV cylinder tells apart: they are drawn 7.6-8.5 cm wide) and no fewer
+    guard trials than off; the tilts alone change no DEV shape."""
+    import re
+
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_top_sphere_from")
+    chosen = "from 7.6 cm, straight down first (chosen)"
+    today = PlacementRules()
+    assert search.CANDIDATES[chosen] == {name: getattr(today, name) for name in ("top_sphere_from", "top_sphere_tilts")}
+    total = r"(?:^Totals: |; )([^:;]+): DEV (\d+) held in (\d+) of 120, guards (\d+) in (\d+) of 130"
+    totals = {m[1]: tuple(map(int, m.groups()[1:])) for m in re.finditer(total, search.OUT.read_text(), re.M)}
+    assert set(totals) == set(search.CANDIDATES)
+    dev = {name: t[1] for name, t in totals.items()}
+    assert dev[chosen] == max(dev.values()) == dev["from 7.2 cm, straight down first"] == 120
+    assert dev["straight down first, tops over 8.5 cm only"] == dev["off (before)"] == 33
+    assert totals[chosen][3] >= totals["off (before)"][3] == 77

@@ -24,9 +24,11 @@ object (no per-object table):
    around its rim; the sphere's centre lies ``top_sphere_drop`` of its radius below the
    cylinder's top, so that the fingers close on the wall below the rim; it is approached
    as a sphere is, at ``top_sphere_headings`` headings (the open thumb meets a square
-   block's corners at some). A sphere, fitted or on such a top, up to ``oversize_sphere``
-   wider than the power sphere's largest (a 12.6 cm soccer ball) is planned at the
-   largest, the fingers closing a few millimetres deeper into it, with its centre
+   block's corners at some), straight down first (``top_sphere_tilts``). An upright
+   cylinder the wrap can take but at least ``top_sphere_from`` wide (a mug, a wide can)
+   gets that sphere too, tried before its wrap. A sphere, fitted or on such a top, up to
+   ``oversize_sphere`` wider than the power sphere's largest (a 12.6 cm soccer ball) is
+   planned at the largest, the fingers closing a few millimetres deeper into it, with its centre
    ``oversize_centre_height`` along the open fingers (the thumb clears a ball wider than the
    pre-grasp opens for).
 2. **Approach**, tried in a fixed order of preference per kind; the first whose open hand
@@ -198,6 +200,18 @@ class PlacementRules:
         top_sphere_headings: headings of the fingers around that sphere, evenly spaced
             (instead of ``sphere_headings``): a square block's corners, which a ball does
             not have, stop the open thumb at some headings.
+        top_sphere_from: [m] an upright cylinder at least this wide that the wrap can take
+            is tried first as the sphere on its top too, the wrap after it (0: only one
+            too wide for the wrap, over its 8.5 cm): near its largest diameter the wrap
+            leaves a heavy can or a mug on the table.
+        top_sphere_tilts: the tilts [deg] that sphere is approached at, in order (empty: as
+            a sphere of its size is, ``sphere_tilts`` or ``large_sphere_tilts``, a sphere
+            of 8 cm or more tilted 30 deg first). Both chosen at stop 45 on generated
+            shapes (benchmarks/tune_top_sphere_from.py: 24 upright cylinders of 7.6-8.5 cm,
+            half of them with a mug's handle, and 26 guards): from 7.6 cm, straight down
+            first, the cylinders hold 120 of 120 trials against 33, the guards 84 of 130
+            against 77; from 7.6 cm at a ball's tilts 62 and 74, from 8 cm 85 and 84, the
+            tilts alone 33 and 77.
         ball_centre_height: [m] a fitted sphere's power-sphere pre-grasp on a table puts
             the sphere's centre this far along the fingers
             (``PowerSpherePregrasp.centre_height``; 0: the registry's 8 cm, chosen on
@@ -360,6 +374,8 @@ class PlacementRules:
     top_sphere: bool = True
     top_sphere_drop: float = 0.7
     top_sphere_headings: int = 8
+    top_sphere_from: float = 0.076
+    top_sphere_tilts: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0)
     ball_centre_height: float = 0.11
     ball_centre_below: float = 0.08
     preferred_clearance: float = 0.0
@@ -482,11 +498,14 @@ def top_sphere(candidate: TemplateCandidate, object_pose: Pose, rules: Placement
     is within the power sphere's, or at most ``rules.oversize_sphere`` over its largest
     (then planned at the largest; module docstring, rule 1); else None. The sphere is
     in the object's frame, as the fit's candidates are."""
-    if candidate.kind != "cylinder" or candidate.graspable:
+    if candidate.kind != "cylinder":
         return None
     diameter, height = candidate.sizes["diameter"], candidate.sizes["height"]
     lo, hi = Sphere.limits["diameter"]
-    if not (Cylinder.limits["diameter"][1] < diameter and lo <= diameter):
+    wide = Cylinder.limits["diameter"][1] < diameter
+    if candidate.graspable and not (0.0 < rules.top_sphere_from <= diameter):
+        return None
+    if not ((wide or candidate.graspable) and lo <= diameter):
         return None
     rot = candidate.pose.rotation
     up_world = object_pose.rotation @ rot[:, 2]
@@ -502,9 +521,11 @@ def top_sphere(candidate: TemplateCandidate, object_pose: Pose, rules: Placement
         pose=Pose(tuple(float(v) for v in centre), candidate.pose.quaternion),
         graspable=diameter <= hi,
         derived_from="cylinder",
-        reason=f"sphere on the top of an upright cylinder too wide to wrap (diameter {diameter * 100:.1f} cm, "
-        f"the wrap's largest {Cylinder.limits['diameter'][1] * 100:g} cm), its centre "
-        f"{rules.top_sphere_drop * diameter / 2 * 1000:.0f} mm below the top; the {held}",
+        reason=(f"sphere on the top of an upright cylinder too wide to wrap (diameter {diameter * 100:.1f} cm, "
+                f"the wrap's largest {Cylinder.limits['diameter'][1] * 100:g} cm)" if wide else
+                f"sphere on the top of an upright cylinder at least {rules.top_sphere_from * 100:g} cm wide "
+                f"(diameter {diameter * 100:.1f} cm; top_sphere_from), tried before the wrap")
+        + f", its centre {rules.top_sphere_drop * diameter / 2 * 1000:.0f} mm below the top; the {held}",
     )
     return sphere if sphere.graspable else oversize_sphere(sphere, rules)
 
@@ -577,6 +598,10 @@ def _ranked(fit: TemplateFit, object_pose: Pose, rules: PlacementRules, kind: st
             c = oversize_sphere(c, rules) or c
         if not c.graspable and rules.top_sphere:
             c = top_sphere(c, object_pose, rules) or c
+        elif c.graspable and rules.top_sphere and rules.top_sphere_from > 0:  # its top's sphere first
+            ahead = top_sphere(c, object_pose, rules)
+            if ahead is not None and (kind is None or ahead.kind == kind):
+                out.append(ahead)
         if c.graspable and (kind is None or c.kind == kind):
             stretched = not fitted.graspable and fitted.sizes.get("diameter", 0.0) > largest
             (late if stretched and not rules.oversize_sphere_ranked else out).append(c)
@@ -815,17 +840,21 @@ def approaches(
     surface: np.ndarray | None = None,
     com: np.ndarray | None = None,
     sphere_headings: int | None = None,
+    sphere_tilts: tuple[float, ...] = (),
 ) -> Iterator[tuple[str, Template, TableEdge | None]]:
     """The approaches to try for ``template`` (in the world), in the rule's order: (label,
     turned template, support). ``points`` are the object's vertices in the world [m],
     ``surface`` points sampled on its collision hulls (for the pinch's band; None: not used),
     ``com`` its centre of mass [m] (for a lying cylinder at a table's edge; None: not used),
-    ``sphere_headings`` how many headings around a sphere (None: ``rules.sphere_headings``)."""
+    ``sphere_headings`` how many headings around a sphere (None: ``rules.sphere_headings``),
+    ``sphere_tilts`` its tilts [deg] in order (empty: by its size, ``rules.sphere_tilts`` or
+    ``rules.large_sphere_tilts``)."""
     cos_up = np.cos(np.radians(rules.upright_angle))
     rot = template.pose.rotation
     centre = np.asarray(template.pose.position)
     if isinstance(template, Sphere):
-        tilts = rules.large_sphere_tilts if template.diameter >= rules.large_sphere else rules.sphere_tilts
+        tilts = sphere_tilts or (rules.large_sphere_tilts if template.diameter >= rules.large_sphere
+                                 else rules.sphere_tilts)  # fmt: skip
         n_headings = rules.sphere_headings if sphere_headings is None else sphere_headings
         for tilt in tilts:
             for heading in _headings(n_headings, np.array([1.0, 0.0, 0.0]), UP):
@@ -1141,9 +1170,10 @@ def place(
     for candidate in ranked.candidates:
         template = candidate.template()
         template = template.with_pose(real.pose.compose(template.pose))
-        prefix, headings = (TOP_SPHERE, rules.top_sphere_headings) if candidate.derived_from else ("", None)
+        prefix, headings, tilts = ((TOP_SPHERE, rules.top_sphere_headings, rules.top_sphere_tilts)
+                                   if candidate.derived_from else ("", None, ()))  # fmt: skip
         own = _sphere_centre(candidate, template, ranked, rules)
-        for label, turned, support in approaches(template, points, rules, surface, com, headings):
+        for label, turned, support in approaches(template, points, rules, surface, com, headings, tilts):
             label = prefix + label
             if support is not None and template.kind in rules.rest_kinds:
                 if support not in rests:
