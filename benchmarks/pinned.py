@@ -38,7 +38,7 @@ it."""
 
 STOP45_PINNED = {"top_sphere_from": 0.0, "top_sphere_tilts": ()}
 """Before stop 45's upright cylinder near the wrap's largest taken by its top, straight down
-first (``PlacementRules.top_sphere_from`` 7.6 cm and ``top_sphere_tilts``,
-benchmarks/tune_top_sphere_from.py). It adds a sphere ahead of every upright cylinder fitted
-7.6 cm or wider and reorders the tilts of every top's sphere, so every generated-shape
-search run before it pins it off."""
+first (``PlacementRules.top_sphere_from`` 7 cm, 7.6 cm as first adopted, and
+``top_sphere_tilts``; benchmarks/tune_top_sphere_from.py, tune_top_sphere_narrow.py). It adds a
+sphere ahead of every upright cylinder fitted 7 cm or wider and reorders the tilts of every
+top's sphere, so every generated-shape search run before it pins it off."""

@@ -45,7 +45,7 @@ from vmgrasp.sweeps.table import truncate_torn_tail
 
 SEEDS = (100, 101, 102, 103, 104)
 OUT = Path(__file__).parent / "results" / "tuning" / "pipeline"
-ADOPTED = "a can near the wrap's largest taken by its top first, straight down (adopted)"
+ADOPTED = "a can from 7 cm taken by its top first, straight down (adopted)"
 """Today's defaults (stop 45), the candidate whose settings are ``PipelineSettings()``."""
 COLUMNS = ("candidate", "config", "mujoco", "object", "seed", "success", "stage", "kind")
 
@@ -181,6 +181,11 @@ STOP44_RULES = {"top_sphere_from": 0.0, "top_sphere_tilts": ()}
 """The placement rule's stop-45 choice (an upright cylinder from 7.6 cm taken by the sphere on its
 top first, straight down first), off: the candidates compared before it keep their meaning
 (their repr is then ``STOP45_REPR``'s, left out of the key)."""
+
+
+STOP45_RULES = {"top_sphere_from": 0.076}
+"""The placement rule's stop-45 threshold as first adopted (7.6 cm; lowered to 7 cm the same
+stop): the candidate run with it keeps its meaning."""
 
 
 def _before_stop45(s: PipelineSettings) -> PipelineSettings:
@@ -490,6 +495,10 @@ CANDIDATES = {
     # stop 45: an upright cylinder the wrap can take but at least 7.6 cm wide tried first as the sphere on its
     # top, straight down first (PlacementRules.top_sphere_from, top_sphere_tilts; chosen on generated cans
     # and mugs by benchmarks/tune_top_sphere_from.py, run here on the six sets as a guard)
+    "a can near the wrap's largest taken by its top first, straight down (adopted at stop 45)": dataclasses.replace(
+        PipelineSettings(), rules=dataclasses.replace(PipelineSettings().rules, **STOP45_RULES)
+    ),
+    # the same stop: from 7 cm instead of 7.6 (benchmarks/tune_top_sphere_narrow.py, on cylinders of 7-7.6 cm)
     ADOPTED: PipelineSettings(),
 }
 

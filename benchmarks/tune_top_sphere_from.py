@@ -62,19 +62,27 @@ CANDIDATES = {
     "from 7.2 cm, straight down first": {"top_sphere_from": 0.072, "top_sphere_tilts": STRAIGHT_FIRST},
     "from 8 cm, straight down first": {"top_sphere_from": 0.08, "top_sphere_tilts": STRAIGHT_FIRST},
 }
-"""Candidate ``PlacementRules`` changes (each names both fields: stop 45 made the chosen the defaults)."""
+"""Candidate ``PlacementRules`` changes (each names both fields: stop 45 made the chosen's tilts the
+default, and its 7.6 cm, first adopted, was lowered to 7 cm by benchmarks/tune_top_sphere_narrow.py)."""
 OUT = Path(__file__).parent / "results" / "tuning" / "top_sphere_from" / "scores.md"
 
 
-def dev_objects(folder: Path) -> list[EverydayObject]:
-    """DEV_COUNT upright cylinders drawn from DEV_SEED: 7.6-8.5 cm across, 7-20 cm tall, every
-    second one with a mug's handle (a 1.2 cm thick bar reaching 2-3 cm out over the middle
-    60 % of its height), a can's, a mug's and a bottle's density in turn, turned at random
-    about the vertical; as OBJ pieces in ``folder``."""
-    rng = np.random.default_rng(DEV_SEED)
+def dev_objects(
+    folder: Path,
+    seed: int = DEV_SEED,
+    widths: tuple[float, float] = (0.076, 0.085),
+    count: int = DEV_COUNT,
+    prefix: str = "dev",
+) -> list[EverydayObject]:
+    """``count`` upright cylinders drawn from ``seed``: ``widths`` [m] across (DEV: 7.6-8.5 cm),
+    7-20 cm tall, every second one with a mug's handle (a 1.2 cm thick bar reaching 2-3 cm out
+    over the middle 60 % of its height), a can's, a mug's and a bottle's density in turn,
+    turned at random about the vertical; as OBJ pieces in ``folder``, named ``prefix`` and
+    their number (the name seeds their jittered trials)."""
+    rng = np.random.default_rng(seed)
     out = []
-    for k in range(DEV_COUNT):
-        d, h = rng.uniform(0.076, 0.085), rng.uniform(0.07, 0.20)
+    for k in range(count):
+        d, h = rng.uniform(*widths), rng.uniform(0.07, 0.20)
         handle, category = k % 2 == 0, ("can", "mug", "bottle")[k % 3]
         parts = [trimesh.creation.cylinder(radius=d / 2, height=h, sections=48)]
         if handle:
@@ -87,7 +95,7 @@ def dev_objects(folder: Path) -> list[EverydayObject]:
         for part in parts:
             part.apply_translation([0.0, 0.0, -low])
             part.apply_transform(turn)
-        name = f"dev {k} {category} {d * 100:.1f} x {h * 100:.1f} cm" + (" handle" if handle else "")
+        name = f"{prefix} {k} {category} {d * 100:.1f} x {h * 100:.1f} cm" + (" handle" if handle else "")
         out.append(export_pieces(folder, slug(name), parts, category))
     return out
 

@@ -430,23 +430,23 @@ def test_a_can_too_wide_to_wrap_is_taken_from_above_as_a_sphere_on_its_top(tmp_p
 
 
 def test_a_can_near_the_wrap_s_largest_is_tried_by_its_top_first_straight_down(tmp_path):
-    """PlacementRules.top_sphere_from (7.6 cm) and top_sphere_tilts: an upright 8 cm can the
+    """PlacementRules.top_sphere_from (7 cm) and top_sphere_tilts: an upright 8 cm can the
     wrap can take gets the sphere on its top ahead of its wrap, approached from straight
-    above first; a 7 cm can is wrapped as before; with the rule off the 8 cm can is wrapped (its
+    above first; a 6.5 cm can is wrapped as before; with the rule off the 8 cm can is wrapped (its
     fitted sphere after the wrap, as before),
     and a 10 cm can's top is approached straight down first too, not tilted 30 deg first as an
     8 cm ball or larger is."""
     rules = PlacementRules()
-    assert rules.top_sphere_from == 0.076 and rules.top_sphere_tilts[:3] == (0.0, 15.0, -15.0)
+    assert rules.top_sphere_from == 0.07 and rules.top_sphere_tilts[:3] == (0.0, 15.0, -15.0)
     fits = {d: vmgrasp.fit_template(vmgrasp.objects.load(_upright_cylinder(tmp_path / f"can{d}.stl", d, 0.12)).mesh())
-            for d in (0.07, 0.08, 0.10)}  # fmt: skip
+            for d in (0.065, 0.08, 0.10)}  # fmt: skip
     can8 = placement_candidates(fits[0.08], Pose(), rules)
     assert [(c.kind, c.derived_from) for c in can8[:2]] == [("sphere", "cylinder"), ("cylinder", "")]
     assert can8[0].sizes["diameter"] == can8[1].sizes["diameter"] == pytest.approx(0.08, abs=0.002)
     # the centre on the axis, drop x radius below the top (12 cm): 12 - 0.7 x 4 = 9.2 cm
     np.testing.assert_allclose(can8[0].pose.position, (0.0, 0.0, 0.092), atol=0.002)
-    assert can8[0].reason.startswith("sphere on the top of an upright cylinder at least 7.6 cm wide (diameter 8.0 cm")
-    assert placement_candidates(fits[0.07], Pose(), rules)[0].kind == "cylinder"
+    assert can8[0].reason.startswith("sphere on the top of an upright cylinder at least 7 cm wide (diameter 8.0 cm")
+    assert placement_candidates(fits[0.065], Pose(), rules)[0].kind == "cylinder"
     off = dataclasses.replace(rules, top_sphere_from=0.0, top_sphere_tilts=())
     # off: the wrap first, then only the fitted sphere (no derived top sphere)
     assert [(c.kind, c.derived_from) for c in placement_candidates(fits[0.08], Pose(), off)] == [
@@ -486,7 +486,8 @@ def test_a_ball_or_a_can_just_over_the_power_sphere_s_largest_is_planned_at_it(t
     # in the fit's ranking, ahead of a graspable cylinder ranked after it; last, if asked
     from vmgrasp.objects.fit import make_candidate
 
-    wrap = make_candidate("cylinder", {"diameter": 0.07, "height": 0.1}, np.zeros(3), np.eye(3), 0.5, 0.001, 1.0, "a")
+    # (6 cm: narrower than top_sphere_from, so no top sphere of its own goes ahead of it)
+    wrap = make_candidate("cylinder", {"diameter": 0.06, "height": 0.1}, np.zeros(3), np.eye(3), 0.5, 0.001, 1.0, "a")
     mixed = dataclasses.replace(fits[0.126], candidates=(fitted, wrap))
     assert [c.kind for c in placement_candidates(mixed, Pose(), rules)] == ["sphere", "cylinder"]
     last = PlacementRules(oversize_sphere_ranked=False)

@@ -286,7 +286,8 @@ def test_the_objects_search_s_latest_runs_still_resume_under_today_s_keys():
     stop44 = {p.name for p in (tuning / "objects_stop44").iterdir() if p.is_dir()}
     assert {f.rsplit("-", 1)[0] for f in stop44} == {"top_sphere_from_before"}  # stop 44's chosen, renamed at 45
     stop45 = {p.name for p in (tuning / "objects_stop45").iterdir() if p.is_dir()}
-    assert {f.rsplit("-", 1)[0] for f in stop45} == {"chosen"} and spec["candidate"]["chosen"].get("chosen")
+    assert {f.rsplit("-", 1)[0] for f in stop45} == {"chosen", "top_sphere_from_76"}
+    assert spec["candidate"]["chosen"].get("chosen")
     for folder in stop39 | stop40 | stop43 | stop44 | stop45:
         name = folder.rsplit("-", 1)[0]
         cand = spec["candidate"][name]
@@ -871,7 +872,7 @@ def test_placement_reach_finds_a_change_of_the_placement_s_own_pre_grasp():
 def test_the_unseen_shapes_are_drawn_as_a_user_s_folder_and_their_record_matches_its_runs(tmp_path):
     """benchmarks/unseen_shapes.py: one shape of each family, drawn from the seed, loads as a
     user's folder with the manifest's categories and fits as its kind should; the committed
-    shapes.md totals are its results.csv's (seeds 2027 and 2028, lift and shake6)."""
+    shapes.md totals are its results.csv's (seeds 2027, 2028 and 2029, lift and shake6)."""
     from vmgrasp.objects import fit_template, load_set
 
     unseen = _load_script("unseen_shapes")
@@ -887,8 +888,9 @@ def test_the_unseen_shapes_are_drawn_as_a_user_s_folder_and_their_record_matches
             assert fit_template(obj.mesh()).best.kind == expected[d["family"]], d
         if d["family"] == "can":  # the drawn diameter, turned and put on the table
             assert fit_template(obj.mesh()).best.sizes["diameter"] == pytest.approx(d["sizes"]["diameter"], abs=1e-3)
-    runs = (("unseen_shapes", 84, 412), ("unseen_shapes_shake6", 68, 327),  # seed 2027, rerun at stop 45
-            ("unseen_shapes_2028", 87, 425), ("unseen_shapes_2028_shake6", 69, 331))  # fmt: skip
+    runs = (("unseen_shapes", 87, 429), ("unseen_shapes_shake6", 72, 345),  # seed 2027, rerun at stop 45
+            ("unseen_shapes_2028", 88, 433), ("unseen_shapes_2028_shake6", 73, 347),  # rerun from 7 cm
+            ("unseen_shapes_2029", 88, 428), ("unseen_shapes_2029_shake6", 73, 357))  # fmt: skip
     for folder, held, trials in runs:
         rows = list(csv.DictReader((RESULTS / folder / "results.csv").open(newline="")))
         by = {}
@@ -901,10 +903,11 @@ def test_the_unseen_shapes_are_drawn_as_a_user_s_folder_and_their_record_matches
 
 
 def test_the_top_sphere_from_search_chose_today_s_rule_on_its_generated_cylinders():
-    """PlacementRules.top_sphere_from and top_sphere_tilts (stop 45) are the chosen candidate of
+    """PlacementRules.top_sphere_tilts (stop 45) is the chosen candidate's of
     benchmarks/tune_top_sphere_from.py, whose committed totals give it the most DEV trials (tied
     with 7.2 cm, which no DEV cylinder tells apart: they are drawn 7.6-8.5 cm wide) and no fewer
-    guard trials than off; the tilts alone change no DEV shape."""
+    guard trials than off; the tilts alone change no DEV shape. Its threshold, 7.6 cm, was
+    lowered to today's 7 cm by benchmarks/tune_top_sphere_narrow.py (below)."""
     import re
 
     from vmgrasp.sweeps.placement import PlacementRules
@@ -912,7 +915,7 @@ def test_the_top_sphere_from_search_chose_today_s_rule_on_its_generated_cylinder
     search = _load_script("tune_top_sphere_from")
     chosen = "from 7.6 cm, straight down first (chosen)"
     today = PlacementRules()
-    assert search.CANDIDATES[chosen] == {name: getattr(today, name) for name in ("top_sphere_from", "top_sphere_tilts")}
+    assert search.CANDIDATES[chosen] == {"top_sphere_from": 0.076, "top_sphere_tilts": today.top_sphere_tilts}
     total = r"(?:^Totals: |; )([^:;]+): DEV (\d+) held in (\d+) of 120, guards (\d+) in (\d+) of 130"
     totals = {m[1]: tuple(map(int, m.groups()[1:])) for m in re.finditer(total, search.OUT.read_text(), re.M)}
     assert set(totals) == set(search.CANDIDATES)
@@ -920,3 +923,24 @@ def test_the_top_sphere_from_search_chose_today_s_rule_on_its_generated_cylinder
     assert dev[chosen] == max(dev.values()) == dev["from 7.2 cm, straight down first"] == 120
     assert dev["straight down first, tops over 8.5 cm only"] == dev["off (before)"] == 33
     assert totals[chosen][3] >= totals["off (before)"][3] == 77
+
+
+def test_the_narrow_top_sphere_search_chose_today_s_threshold_on_its_generated_cylinders():
+    """PlacementRules.top_sphere_from (7 cm, stop 45) is the chosen candidate of
+    benchmarks/tune_top_sphere_narrow.py: on its 24 cylinders of 7-7.6 cm it holds the most
+    trials, and its guards (stop 45's 7.6-8.5 cm cylinders, the section-width shapes) no fewer
+    than 7.6 cm's."""
+    import re
+
+    from vmgrasp.sweeps.placement import PlacementRules
+
+    search = _load_script("tune_top_sphere_narrow")
+    chosen = "from 7.0 cm (chosen)"
+    assert search.CANDIDATES[chosen]["top_sphere_from"] == PlacementRules().top_sphere_from == 0.07
+    assert search.NARROW_WIDTHS == (0.070, 0.076) and search.NARROW_SEED not in (12, 2027, 2028)
+    total = r"(?:^Totals: |; )([^:;]+): NARROW (\d+) held in (\d+) of 120, guards (\d+) in (\d+) of 230"
+    totals = {m[1]: tuple(map(int, m.groups()[1:])) for m in re.finditer(total, search.OUT.read_text(), re.M)}
+    assert set(totals) == set(search.CANDIDATES)
+    narrow = {name: t[1] for name, t in totals.items()}
+    assert narrow[chosen] == max(narrow.values()) > narrow["from 7.6 cm (stop 45's first choice)"]
+    assert totals[chosen][3] >= totals["from 7.6 cm (stop 45's first choice)"][3]

@@ -211,7 +211,11 @@ class PlacementRules:
             half of them with a mug's handle, and 26 guards): from 7.6 cm, straight down
             first, the cylinders hold 120 of 120 trials against 33, the guards 84 of 130
             against 77; from 7.6 cm at a ball's tilts 62 and 74, from 8 cm 85 and 84, the
-            tilts alone 33 and 77.
+            tilts alone 33 and 77. Then, from 7.6 cm down to 7 cm on 24 upright cylinders
+            of 7-7.6 cm from another seed (benchmarks/tune_top_sphere_narrow.py, prompted by
+            the unseen shapes' narrower mugs): from 7 cm they hold 119 of 120 trials against
+            85, from 7.2 and 7.4 cm 111; its 46 guards (the 7.6-8.5 cm cylinders and the
+            section-width search's upright shapes) 224 of 230 against 220.
         ball_centre_height: [m] a fitted sphere's power-sphere pre-grasp on a table puts
             the sphere's centre this far along the fingers
             (``PowerSpherePregrasp.centre_height``; 0: the registry's 8 cm, chosen on
@@ -374,7 +378,7 @@ class PlacementRules:
     top_sphere: bool = True
     top_sphere_drop: float = 0.7
     top_sphere_headings: int = 8
-    top_sphere_from: float = 0.076
+    top_sphere_from: float = 0.07
     top_sphere_tilts: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0)
     ball_centre_height: float = 0.11
     ball_centre_below: float = 0.08
