@@ -23,6 +23,7 @@ import dataclasses
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import mujoco
@@ -81,6 +82,32 @@ def score(
         table[name] = row
         print(f"{name}: {sum(row)} of {5 * len(objects)}  {row}", file=sys.stderr, flush=True)
     return table
+
+
+def score_by_placement(
+    objects: list[EverydayObject],
+    candidates: dict[str, PlacementRules],
+    order: Callable[[EverydayObject, PlacementRules], tuple],
+    workers: int,
+) -> tuple[dict[str, list[int]], dict[str, int]]:
+    """Each candidate's successful trials per object, as :func:`score` gives them, but an
+    object whose ``order(obj, rules)`` (what the candidate changes for it: its placement
+    candidates, say) is an earlier candidate's is not rerun; also how many objects each
+    candidate ran. Progress on stderr. Shared by tune_thick_box.py, tune_top_sphere_from.py and
+    tune_top_sphere_narrow.py."""
+    table: dict[str, list[int]] = {}
+    done: dict[tuple[int, tuple], int] = {}  # (object, what the candidate changes) -> successful trials
+    reran: dict[str, int] = {}
+    for name, rules in candidates.items():
+        keys = [(k, order(o, rules)) for k, o in enumerate(objects)]
+        todo = [key for key in keys if key not in done]
+        reran[name] = len(todo)
+        if todo:
+            part = score([objects[k] for k, _ in todo], {name: rules}, workers)[name]
+            done.update(zip(todo, part, strict=True))
+        table[name] = [done[key] for key in keys]
+        print(f"{name}: {sum(table[name])} of {5 * len(keys)} ({len(todo)} shapes run)", file=sys.stderr, flush=True)
+    return table, reran
 
 
 def write_held_table(out: Path, header: list[str], first: str, names: list[str], table: dict[str, list[int]],

@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import argparse
 import functools
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -47,7 +46,7 @@ from pinned import (  # benchmarks/ is on the path
     STOP43_PINNED,
     STOP45_PINNED,
 )
-from tune_large_sphere import score, write_held_table
+from tune_large_sphere import score_by_placement, write_held_table
 from tune_pipeline import export_pieces, shape_objects, slug
 
 import vmgrasp
@@ -152,22 +151,11 @@ def main() -> None:
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="vmgrasp-thick-") as tmp:
         names, objects = thick_objects(Path(tmp))
-        table: dict[str, list[int]] = {}
-        done: dict[tuple[int, tuple], int] = {}  # (shape, candidate order) -> successful trials
-        reran = {}
-        for name, (thick, below, least) in CANDIDATES.items():
-            rules = PlacementRules(thick_box_sphere=thick, thick_box_sphere_below=below,
-                                   thick_box_sphere_least=least, **STOP40_PINNED, **STOP43_PINNED,
-                                   **STOP45_PINNED)  # fmt: skip
-            keys = [(k, order(o, rules)) for k, o in enumerate(objects)]
-            todo = [key for key in keys if key not in done]
-            reran[name] = len(todo)
-            if todo:
-                part = score([objects[k] for k, _ in todo], {name: rules}, args.workers)[name]
-                done.update(zip(todo, part, strict=True))
-            table[name] = [done[key] for key in keys]
-            print(f"{name}: {sum(table[name])} of {5 * len(keys)} ({len(todo)} shapes run)", file=sys.stderr,
-                  flush=True)  # fmt: skip
+        rules = {name: PlacementRules(thick_box_sphere=thick, thick_box_sphere_below=below,
+                                      thick_box_sphere_least=least, **STOP40_PINNED, **STOP43_PINNED,
+                                      **STOP45_PINNED)
+                 for name, (thick, below, least) in CANDIDATES.items()}  # fmt: skip
+        table, reran = score_by_placement(objects, rules, order, args.workers)
     wall = time.perf_counter() - start
     lines = [
         "# When a thick flat object is taken from above by the power sphere: synthetic thick flat shapes",

@@ -31,7 +31,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import functools
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -39,7 +38,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import trimesh
-from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path
+from tune_large_sphere import score_by_placement, write_held_table  # benchmarks/ is on the path
 from tune_pipeline import export_pieces, slug, wide_objects
 from tune_top_sphere import BLOCK_HEIGHTS, BLOCK_SIDES, DIAMETERS, HEIGHTS, square_block, upright_cylinder
 
@@ -128,21 +127,8 @@ def main() -> None:
         guards += wide_objects(folder)
         objects += guards
         names = [o.name for o in objects]
-        table: dict[str, list[int]] = {}
-        done: dict[tuple[int, tuple], int] = {}
-        reran = {}
-        for name, change in CANDIDATES.items():
-            rules = dataclasses.replace(PlacementRules(), **change)
-            keys = [(k, order(o, rules)) for k, o in enumerate(objects)]
-            todo = [key for key in keys if key not in done]
-            reran[name] = len(todo)
-            if todo:
-                part = score([objects[k] for k, _ in todo], {name: rules}, args.workers)[name]
-                done.update(zip(todo, part, strict=True))
-            table[name] = [done[key] for key in keys]
-            dev, guard = table[name][:n_dev], table[name][n_dev:]
-            print(f"{name}: dev {sum(dev)} of {5 * n_dev}, guards {sum(guard)} of {5 * len(guard)} "
-                  f"({len(todo)} shapes run)", file=sys.stderr, flush=True)  # fmt: skip
+        rules = {name: dataclasses.replace(PlacementRules(), **change) for name, change in CANDIDATES.items()}
+        table, reran = score_by_placement(objects, rules, order, args.workers)
     wall = time.perf_counter() - start
     sums = "; ".join(f"{n}: DEV {sum(v >= 3 for v in r[:n_dev])} held in {sum(r[:n_dev])} of {5 * n_dev}, "
                      f"guards {sum(v >= 3 for v in r[n_dev:])} in {sum(r[n_dev:])} of {5 * (len(r) - n_dev)}"

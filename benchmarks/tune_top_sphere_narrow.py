@@ -27,13 +27,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import mujoco
-from tune_large_sphere import score, write_held_table  # benchmarks/ is on the path
+from tune_large_sphere import score_by_placement, write_held_table  # benchmarks/ is on the path
 from tune_section_width import CATEGORY, SHAPES, upright_shape
 from tune_top_sphere_from import dev_objects, order
 
@@ -70,21 +69,8 @@ def main() -> None:
         section = [f"{CATEGORY[s]} {s} {w * 100:g} x {d * 100:g} x {h * 100:g} cm" for s, w, d, h in SHAPES]
         objects += [upright_shape(folder, name, *shape) for name, shape in zip(section, SHAPES, strict=True)]
         names = [o.name for o in objects]
-        table: dict[str, list[int]] = {}
-        done: dict[tuple[int, tuple], int] = {}
-        reran = {}
-        for name, change in CANDIDATES.items():
-            rules = dataclasses.replace(PlacementRules(), **change)
-            keys = [(k, order(o, rules)) for k, o in enumerate(objects)]
-            todo = [key for key in keys if key not in done]
-            reran[name] = len(todo)
-            if todo:
-                part = score([objects[k] for k, _ in todo], {name: rules}, args.workers)[name]
-                done.update(zip(todo, part, strict=True))
-            table[name] = [done[key] for key in keys]
-            narrow, guard = table[name][:n_narrow], table[name][n_narrow:]
-            print(f"{name}: narrow {sum(narrow)} of {5 * n_narrow}, guards {sum(guard)} of {5 * len(guard)} "
-                  f"({len(todo)} shapes run)", file=sys.stderr, flush=True)  # fmt: skip
+        rules = {name: dataclasses.replace(PlacementRules(), **change) for name, change in CANDIDATES.items()}
+        table, reran = score_by_placement(objects, rules, order, args.workers)
     wall = time.perf_counter() - start
     n_guard = len(names) - n_narrow
     sums = "; ".join(f"{n}: NARROW {sum(v >= 3 for v in r[:n_narrow])} held in {sum(r[:n_narrow])} of "
